@@ -141,6 +141,8 @@ pub struct FlexibleAircraft {
     shapes: ElementShapes,
     /// Arm `r_k − r_cg` of every element (m), axis-major like the [`AeroWork`] arrays.
     arm: Vec<f64>,
+    /// Largest `|r_k − r_cg|` (m): the aircraft is clear of a gust field that is zero within it.
+    radius_m: f64,
     /// Per-element kinematics and loads of the last evaluation (see [`Self::strip_load`]).
     work: AeroWork,
     /// Results of the last right-hand side.
@@ -355,6 +357,10 @@ impl FlexibleAircraft {
             ];
             AeroWork::set(work.n4, &mut arm, k, d);
         }
+        let radius_m = strip_points
+            .iter()
+            .map(|pt| dist2(pt.pos_m, cg).sqrt())
+            .fold(0.0, f64::max);
 
         let modal = ModalDynamics {
             omega_rad_s: structure.omega_rad_s.clone(),
@@ -382,6 +388,7 @@ impl FlexibleAircraft {
             strip_shapes,
             shapes,
             arm,
+            radius_m,
             work,
             last: LastEval::default(),
             q_gen: vec![0.0; nm],
@@ -415,7 +422,7 @@ impl FlexibleAircraft {
         Self::kinematics_into(
             &self.layout,
             &self.shapes,
-            &self.arm,
+            (&self.arm, self.radius_m),
             &mut self.work,
             t,
             x,
@@ -428,7 +435,7 @@ impl FlexibleAircraft {
     fn kinematics_into<G: GustField + ?Sized>(
         l: &StateLayout,
         shapes: &ElementShapes,
-        arm: &[f64],
+        (arm, radius_m): (&[f64], f64),
         wk: &mut AeroWork,
         t: f64,
         x: &[f64],
@@ -458,11 +465,12 @@ impl FlexibleAircraft {
             oy[k] += w[1];
             oz[k] += w[2];
         }
-        if gust.is_calm() {
+        let p_cg = [x[l.pos], x[l.pos + 1], x[l.pos + 2]];
+        // Still air, or every element clear of a discrete gust: the field is exactly zero.
+        if gust.is_calm() || gust.is_zero_near(t, p_cg, radius_m) {
             wk.gust.fill(0.0);
         } else {
             let r = quaternion::dcm_body_to_ned(&x[l.quat..l.quat + 4]);
-            let p_cg = [x[l.pos], x[l.pos + 1], x[l.pos + 2]];
             let (gx, rest) = wk.gust.split_at_mut(n4);
             let (gy, gz) = rest.split_at_mut(n4);
             let (gx, gy, gz) = (&mut gx[..n], &mut gy[..n], &mut gz[..n]);
@@ -604,7 +612,8 @@ impl FlexibleAircraft {
                 &mut dx[l.aero..l.aero + l.n_aero],
             );
             let w = &mut self.work;
-            Self::kinematics_into(&l, &self.shapes, &self.arm, w, t, x, gust);
+            let arm = (&self.arm[..], self.radius_m);
+            Self::kinematics_into(&l, &self.shapes, arm, w, t, x, gust);
             aero.evaluate_work(rho, &u.surfaces_rad, xa, dxa, w);
             (aero_force_n, moment) = w.resultant(&self.arm);
             // Generalised forces Qᵢ = Σ_k uᵢ·F_k + θᵢ·M_k: one transposed blocked product.

@@ -79,6 +79,48 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     a.copysign(y)
 }
 
+/// The indicial coefficients of one strip ([`SectionIndicial`]) along its eight states
+/// ([`idx`] order), so that the state equations of [`super::indicial`] read
+/// `ẋ = (λ V) ⊙ (A ⊙ u − x)` with `u = (α_c, α_c, α_g, α_g, α_m, q, q, q)`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RateRow {
+    /// `λ/V` per state (1/m): `lam_per_v`, `glam_per_v`, `inv_tau_{a,q,mq}_per_v`, `lam5_per_v`.
+    pub lam_per_v: [f64; N_SECTION_STATES],
+    /// Gain `A` per state: `A₁, A₂, G₁, G₂`, then 1 for the non-circulatory and pitch lags.
+    pub gain: [f64; N_SECTION_STATES],
+    /// `1 − A₁ − A₂`: the direct part of `α_E`.
+    pub c_alpha: f64,
+    /// `1 − G₁ − G₂`: the direct part of the gust's `α_Eg`.
+    pub c_gust: f64,
+    /// `1/M` (0 without the non-circulatory terms).
+    pub inv_mach: f64,
+    /// `π/(8β)`.
+    pub cmq_circ: f64,
+}
+
+impl RateRow {
+    /// The row of a strip's coefficients.
+    pub fn new(s: &SectionIndicial) -> Self {
+        Self {
+            lam_per_v: [
+                s.lam_per_v[0],
+                s.lam_per_v[1],
+                s.glam_per_v[0],
+                s.glam_per_v[1],
+                s.inv_tau_a_per_v,
+                s.inv_tau_q_per_v,
+                s.inv_tau_mq_per_v,
+                s.lam5_per_v,
+            ],
+            gain: [s.a[0], s.a[1], s.ga[0], s.ga[1], 1.0, 1.0, 1.0, 1.0],
+            c_alpha: 1.0 - s.a[0] - s.a[1],
+            c_gust: 1.0 - s.ga[0] - s.ga[1],
+            inv_mach: s.inv_mach,
+            cmq_circ: s.cmq_circ,
+        }
+    }
+}
+
 /// Constants of every lifting strip, one array entry per strip (element order). Strip `k` owns
 /// the aero states `8k .. 8k + 8` (the lifting strips lead the element and state lists).
 #[derive(Debug, Clone, Default)]
@@ -114,6 +156,8 @@ pub struct LiftingTable {
     pub alpha0_rad: Vec<f64>,
     /// Indicial coefficients (the fields of [`SectionIndicial`]).
     pub indicial: Vec<SectionIndicial>,
+    /// The same per state ([`RateRow`]).
+    pub rate_rows: Vec<RateRow>,
     /// Control effects of each strip.
     pub controls: Vec<Vec<ControlEffect>>,
     /// Wing side whose lift the strip adds to for the downwash (0 right, 1 left, 2 none).
@@ -236,22 +280,20 @@ impl AeroWork {
     /// arms from the moment centre in the same axis-major layout (padding lanes zero).
     #[inline(always)]
     pub fn resultant(&self, arm: &[f64]) -> ([f64; 3], [f64; 3]) {
-        let n4 = self.n4;
-        fn ax(v: &[f64], a: usize, n4: usize) -> &[f64] {
-            &v[a * n4..(a + 1) * n4]
+        let (n4, nc) = (self.n4, self.n4 / 4);
+        // Axis `a` of a lane array as `nc` chunks of 4 (exact lengths: no bounds checks below).
+        fn ax(v: &[f64], a: usize, n4: usize, nc: usize) -> &[[f64; 4]] {
+            &v[a * n4..(a + 1) * n4].as_chunks::<4>().0[..nc]
         }
         let (f, m) = (&self.force, &self.moment);
-        let (fx, fy, fz) = (ax(f, 0, n4), ax(f, 1, n4), ax(f, 2, n4));
-        let (mx, my, mz) = (ax(m, 0, n4), ax(m, 1, n4), ax(m, 2, n4));
-        let (rx, ry, rz) = (ax(arm, 0, n4), ax(arm, 1, n4), ax(arm, 2, n4));
+        let (fx, fy, fz) = (ax(f, 0, n4, nc), ax(f, 1, n4, nc), ax(f, 2, n4, nc));
+        let (mx, my, mz) = (ax(m, 0, n4, nc), ax(m, 1, n4, nc), ax(m, 2, n4, nc));
+        let (rx, ry, rz) = (ax(arm, 0, n4, nc), ax(arm, 1, n4, nc), ax(arm, 2, n4, nc));
         let mut acc = [[0.0; 4]; 6];
-        fn q(v: &[f64]) -> &[[f64; 4]] {
-            v.as_chunks::<4>().0
-        }
-        let forces = q(fx).iter().zip(q(fy)).zip(q(fz));
-        let moments = q(mx).iter().zip(q(my)).zip(q(mz));
-        let arms = q(rx).iter().zip(q(ry)).zip(q(rz));
-        for ((((fx, fy), fz), ((mx, my), mz)), ((rx, ry), rz)) in forces.zip(moments).zip(arms) {
+        for c in 0..nc {
+            let (fx, fy, fz) = (fx[c], fy[c], fz[c]);
+            let (mx, my, mz) = (mx[c], my[c], mz[c]);
+            let (rx, ry, rz) = (rx[c], ry[c], rz[c]);
             for l in 0..4 {
                 acc[0][l] += fx[l];
                 acc[1][l] += fy[l];
@@ -321,6 +363,7 @@ impl LiftingTable {
             v.push(x);
         }
         self.indicial.push(r.indicial);
+        self.rate_rows.push(RateRow::new(&r.indicial));
         self.controls.push(r.controls.to_vec());
         self.wing_side.push(r.wing_side.map_or(2, |j| j.min(1)));
         self.downwash_line
@@ -441,72 +484,54 @@ impl LiftingTable {
     }
 
     /// Pass 2 for strips `range`: indicial state derivatives into `dx` (aero states `x`), the
-    /// non-circulatory terms, and the stall-limited circulatory lift `w.cl`.
+    /// non-circulatory terms, and the stall-limited circulatory lift `w.cl`. A strip's eight
+    /// states are contiguous, so its derivatives are one 8-wide operation (see [`RateRow`]).
     #[inline(always)]
     pub fn rates(&self, range: Range<usize>, x: &[f64], dx: &mut [f64], w: &mut AeroWork) {
-        let mut k = range.start;
-        while k + LANES <= range.end {
-            self.rates_block::<LANES>(k, x, dx, w);
-            k += LANES;
+        use idx::*;
+        const NS: usize = N_SECTION_STATES;
+        let r = range.clone();
+        let xs = &x[r.start * NS..r.end * NS];
+        let ds = &mut dx[r.start * NS..r.end * NS];
+        let n = r.len();
+        let rows = &self.rate_rows[r.clone()];
+        let (vp, acs, ags) = (
+            &w.vp[r.clone()],
+            &w.alpha_c[r.clone()],
+            &w.alpha_g[r.clone()],
+        );
+        let (ams, qs, slope) = (
+            &w.alpha_m[r.clone()],
+            &w.q[r.clone()],
+            &self.lift_slope[r.clone()],
+        );
+        let (cn_nc, cm_u) = (&mut w.cn_nc[r.clone()], &mut w.cm_unsteady[r.clone()]);
+        let cl = &mut w.cl[r.clone()];
+        let states = xs
+            .as_chunks::<NS>()
+            .0
+            .iter()
+            .zip(ds.as_chunks_mut::<NS>().0);
+        for (j, ((xl, dl), row)) in states.zip(rows).enumerate().take(n) {
+            let (v, ac, ag) = (vp[j], acs[j], ags[j]);
+            let input = [ac, ac, ag, ag, ams[j], qs[j], qs[j], qs[j]];
+            // e = A ⊙ input − x, ẋ = (λ V) ⊙ e (the lags with unit gain give e = input − x).
+            let mut e = [0.0; NS];
+            for i in 0..NS {
+                e[i] = row.gain[i] * input[i] - xl[i];
+            }
+            for i in 0..NS {
+                dl[i] = row.lam_per_v[i] * v * e[i];
+            }
+            let alpha_e = row.c_alpha * ac + xl[Z1] + xl[Z2] + row.c_gust * ag + xl[G1] + xl[G2];
+            let im = row.inv_mach;
+            cn_nc[j] = im * (4.0 * e[XA] + e[XQ]);
+            cm_u[j] = -im * (e[XA] + 7.0 / 12.0 * e[XMQ]) - row.cmq_circ * xl[XCQ];
+            cl[j] = slope[j] * alpha_e;
         }
-        while k < range.end {
-            self.rates_block::<1>(k, x, dx, w);
-            k += 1;
-        }
-        for (c, &m) in w.cl[range.clone()].iter_mut().zip(&self.cl_max[range]) {
+        for (c, &m) in cl.iter_mut().zip(&self.cl_max[range]) {
             *c = limit_section_lift(*c, m);
         }
-    }
-
-    /// [`Self::rates`] (before the stall limiter) for the `W` strips from `k0`.
-    #[inline(always)]
-    fn rates_block<const W: usize>(&self, k0: usize, x: &[f64], dx: &mut [f64], w: &mut AeroWork) {
-        use idx::*;
-        let ns = N_SECTION_STATES;
-        let ld = |v: &[f64]| -> [f64; W] { v[k0..k0 + W].try_into().expect("W") };
-        let xs: &[f64] = &x[k0 * ns..(k0 + W) * ns];
-        let ds: &mut [f64] = &mut dx[k0 * ns..(k0 + W) * ns];
-        let ind: &[SectionIndicial] = &self.indicial[k0..k0 + W];
-        let (vp, acs, ags, ams, qs) = (
-            ld(&w.vp),
-            ld(&w.alpha_c),
-            ld(&w.alpha_g),
-            ld(&w.alpha_m),
-            ld(&w.q),
-        );
-        let slope = ld(&self.lift_slope);
-        let (mut cn_nc, mut cm_u, mut cl) = ([0.0; W], [0.0; W], [0.0; W]);
-        for l in 0..W {
-            let s = &ind[l];
-            let xl = &xs[l * ns..(l + 1) * ns];
-            let dl = &mut ds[l * ns..(l + 1) * ns];
-            let (v, ac, ag, am, q) = (vp[l], acs[l], ags[l], ams[l], qs[l]);
-            dl[Z1] = s.lam_per_v[0] * v * (s.a[0] * ac - xl[Z1]);
-            dl[Z2] = s.lam_per_v[1] * v * (s.a[1] * ac - xl[Z2]);
-            dl[G1] = s.glam_per_v[0] * v * (s.ga[0] * ag - xl[G1]);
-            dl[G2] = s.glam_per_v[1] * v * (s.ga[1] * ag - xl[G2]);
-            let ea = am - xl[XA];
-            let eq = q - xl[XQ];
-            let emq = q - xl[XMQ];
-            dl[XA] = s.inv_tau_a_per_v * v * ea;
-            dl[XQ] = s.inv_tau_q_per_v * v * eq;
-            dl[XMQ] = s.inv_tau_mq_per_v * v * emq;
-            dl[XCQ] = s.lam5_per_v * v * (q - xl[XCQ]);
-            let alpha_e = (1.0 - s.a[0] - s.a[1]) * ac
-                + xl[Z1]
-                + xl[Z2]
-                + (1.0 - s.ga[0] - s.ga[1]) * ag
-                + xl[G1]
-                + xl[G2];
-            let im = s.inv_mach;
-            cn_nc[l] = im * (4.0 * ea + eq);
-            cm_u[l] = -im * (ea + 7.0 / 12.0 * emq) - s.cmq_circ * xl[XCQ];
-            cl[l] = slope[l] * alpha_e;
-        }
-        let r = k0..k0 + W;
-        w.cn_nc[r.clone()].copy_from_slice(&cn_nc);
-        w.cm_unsteady[r.clone()].copy_from_slice(&cm_u);
-        w.cl[r].copy_from_slice(&cl);
     }
 
     /// Set the indicial states of strips `range` in `x` to their equilibrium for the inputs of
@@ -586,6 +611,111 @@ impl LiftingTable {
             let o = a * n4 + k0;
             w.force[o..o + W].copy_from_slice(&force[a]);
             w.moment[o..o + W].copy_from_slice(&moment[a]);
+        }
+    }
+}
+
+/// Constants of the quasi-steady bodies — fuselage segments and nacelles, the elements
+/// `first..` after the lifting strips — for one vectorised pass. Both load laws of
+/// [`super::bodies`] have the form
+///
+/// ```text
+/// F = [(−ρ u_a ΔS − ½ρ X |U_c|) − ½ρ L |U|] U_c − ½ρ D |U| U
+/// ```
+///
+/// (`u_a = U·x′`, `U_c = U − u_a x′`, `x′` the elastically rotated axis, `|U|` at least
+/// [`V_MIN_M_S`]) with `(ΔS, X, L, D)` = (area growth, crossflow area, 0, drag area) for a
+/// fuselage segment and (0, 0, `C_Lα D c`, drag area) for a nacelle; the zero terms add exact
+/// zeros, so the results are bit for bit those of `eval_body` and `eval_nacelle`. No moment
+/// about the element's reference point.
+#[derive(Debug, Clone, Default)]
+pub struct BodyTable {
+    /// Index of the first body element.
+    pub first: usize,
+    /// Unrotated axis `x` of each body (body axes), per axis.
+    pub axis: [Vec<f64>; 3],
+    /// `ΔS` (m²), `X` (m²), `L` (m²/rad), `D` (m²) of each body.
+    pub delta_area_m2: Vec<f64>,
+    /// See `delta_area_m2`.
+    pub crossflow_area_m2: Vec<f64>,
+    /// See `delta_area_m2`.
+    pub lift_area_m2: Vec<f64>,
+    /// See `delta_area_m2`.
+    pub drag_area_m2: Vec<f64>,
+}
+
+impl BodyTable {
+    /// Append a body with axis `axis` and coefficients `[ΔS, X, L, D]`.
+    pub fn push(&mut self, axis: [f64; 3], c: [f64; 4]) {
+        for (a, v) in self.axis.iter_mut().zip(axis) {
+            a.push(v);
+        }
+        self.delta_area_m2.push(c[0]);
+        self.crossflow_area_m2.push(c[1]);
+        self.lift_area_m2.push(c[2]);
+        self.drag_area_m2.push(c[3]);
+    }
+
+    /// Forces (and zero moments) of all bodies into `w.force`, `w.moment` at density `rho`.
+    #[inline(always)]
+    pub fn loads(&self, rho: f64, w: &mut AeroWork) {
+        let n = self.drag_area_m2.len();
+        let mut j = 0;
+        while j + LANES <= n {
+            self.loads_block::<LANES>(j, rho, w);
+            j += LANES;
+        }
+        while j < n {
+            self.loads_block::<1>(j, rho, w);
+            j += 1;
+        }
+    }
+
+    /// [`Self::loads`] for the `W` bodies from `j0`.
+    #[inline(always)]
+    fn loads_block<const W: usize>(&self, j0: usize, rho: f64, w: &mut AeroWork) {
+        let (n4, k0) = (w.n4, self.first + j0);
+        let ld = |v: &[f64], o: usize| -> [f64; W] { v[o..o + W].try_into().expect("W") };
+        let ld3 = |v: &[f64]| -> [[f64; W]; 3] { std::array::from_fn(|a| ld(v, a * n4 + k0)) };
+        let (vel, g, th) = (ld3(&w.vel), ld3(&w.gust), ld3(&w.rot));
+        let ax: [[f64; W]; 3] = std::array::from_fn(|a| ld(&self.axis[a], j0));
+        let (ds, xc) = (ld(&self.delta_area_m2, j0), ld(&self.crossflow_area_m2, j0));
+        let (la, da) = (ld(&self.lift_area_m2, j0), ld(&self.drag_area_m2, j0));
+        let mut force = [[0.0; W]; 3];
+        for l in 0..W {
+            let (a, t) = (
+                [ax[0][l], ax[1][l], ax[2][l]],
+                [th[0][l], th[1][l], th[2][l]],
+            );
+            let x = [
+                a[0] + (t[1] * a[2] - t[2] * a[1]),
+                a[1] + (t[2] * a[0] - t[0] * a[2]),
+                a[2] + (t[0] * a[1] - t[1] * a[0]),
+            ];
+            let u = [
+                vel[0][l] - g[0][l],
+                vel[1][l] - g[1][l],
+                vel[2][l] - g[2][l],
+            ];
+            let ua = u[0] * x[0] + u[1] * x[1] + u[2] * x[2];
+            let uc = [u[0] - ua * x[0], u[1] - ua * x[1], u[2] - ua * x[2]];
+            let vm = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+                .sqrt()
+                .max(V_MIN_M_S);
+            let ucm = (uc[0] * uc[0] + uc[1] * uc[1] + uc[2] * uc[2]).sqrt();
+            let pot = -rho * ua * ds[l];
+            let visc = -0.5 * rho * xc[l] * ucm;
+            let lift = -0.5 * rho * vm * la[l];
+            let drag = -0.5 * rho * vm * da[l];
+            let coef = (pot + visc) + lift;
+            for i in 0..3 {
+                force[i][l] = coef * uc[i] + drag * u[i];
+            }
+        }
+        for (a, f) in force.iter().enumerate() {
+            let o = a * n4 + k0;
+            w.force[o..o + W].copy_from_slice(f);
+            w.moment[o..o + W].fill(0.0);
         }
     }
 }

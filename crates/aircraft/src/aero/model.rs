@@ -15,14 +15,14 @@
 //! for trim); [`AeroModel::steady_coefficients`] gives whole-aircraft coefficients of a rigid
 //! aircraft in steady flow.
 
-use super::bodies::{eval_body, eval_nacelle, ring_wing_lift_slope, BodyData, NacelleData};
+use super::bodies::{ring_wing_lift_slope, BodyData, NacelleData};
 use super::config::{AeroConfig, SurfaceKind, CONTROL_CHANNELS};
 use super::downwash::{
     datcom_deps_dalpha, delay_equilibrium, delay_fastest_rate, delay_output, delay_rates,
     N_DELAY_STATES,
 };
 use super::indicial::{SectionIndicial, TwoTerm, N_SECTION_STATES};
-use super::kernel::{AeroWork, LiftingRow, LiftingTable};
+use super::kernel::{AeroWork, BodyTable, LiftingRow, LiftingTable};
 use super::lift_slope::{
     flap_cm_per_rad, flap_tau, helmbold_datcom, prandtl_glauert_beta, schrenk_factor,
     section_lift_slope,
@@ -120,6 +120,8 @@ pub struct AeroModel {
     /// Number of lifting strips (they lead the element list: wing, HTP, fin).
     n_lift: usize,
     lifting: LiftingTable,
+    /// The bodies (elements `n_lift..`) for the vectorised evaluation.
+    bodies: BodyTable,
     wing_side_area_m2: f64,
     wing_root: [usize; 2],
 }
@@ -408,6 +410,18 @@ impl AeroModel {
                 downwash_line: ld.downwash,
             });
         }
+        let mut bodies = BodyTable {
+            first: n_lift,
+            ..Default::default()
+        };
+        for s in &strips[n_lift..] {
+            let c = match &s.data {
+                ElementData::Body(b) => [b.delta_area_m2, b.crossflow_area_m2, 0.0, b.drag_area_m2],
+                ElementData::Nacelle(n) => [0.0, 0.0, n.cla_area_m2, n.drag_area_m2],
+                ElementData::Lifting(_) => unreachable!("lifting strips lead the element list"),
+            };
+            bodies.push(s.chord_dir, c);
+        }
         Ok(Self {
             mach,
             beta,
@@ -420,6 +434,7 @@ impl AeroModel {
             htp: ranges[1].clone(),
             n_lift,
             lifting,
+            bodies,
             wing,
             strips,
             n_states: offset,
@@ -581,22 +596,7 @@ impl AeroModel {
         lt.inputs(tail.clone(), w);
         lt.rates(tail, x, dx, w);
         lt.loads(0..self.n_lift, rho_kg_m3, w);
-        let n4 = w.n4;
-        for (k, s) in self.strips.iter().enumerate().skip(self.n_lift) {
-            let ki = StripKinematics {
-                v_m_s: w.get(&w.vel, k),
-                gust_m_s: w.get(&w.gust, k),
-                rot_rad: w.get(&w.rot, k),
-                omega_rad_s: w.get(&w.omega, k),
-            };
-            let l = match &s.data {
-                ElementData::Body(b) => eval_body(b, s.chord_dir, rho_kg_m3, &ki),
-                ElementData::Nacelle(n) => eval_nacelle(n, s.chord_dir, rho_kg_m3, &ki),
-                ElementData::Lifting(_) => unreachable!("lifting strips lead the element list"),
-            };
-            AeroWork::set(n4, &mut w.force, k, l.force_n);
-            AeroWork::set(n4, &mut w.moment, k, l.moment_nm);
-        }
+        self.bodies.loads(rho_kg_m3, w);
         AeroSummary {
             cl_wing: cl_side,
             downwash_rad: eps,

@@ -18,6 +18,13 @@ pub trait GustField {
     fn is_calm(&self) -> bool {
         false
     }
+
+    /// `true` if the field is zero at time `t_s` at every point within `radius_m` (m) of
+    /// `centre_ned_m` (NED, m): the model then skips the per-element evaluation while the whole
+    /// aircraft is clear of a discrete gust. The default, [`Self::is_calm`], is always correct.
+    fn is_zero_near(&self, _t_s: f64, _centre_ned_m: [f64; 3], _radius_m: f64) -> bool {
+        self.is_calm()
+    }
 }
 
 /// Still air.
@@ -72,6 +79,17 @@ impl PathLine {
         (p[0] - self.origin_ned_m[0]) * c + (p[1] - self.origin_ned_m[1]) * s
     }
 
+    /// `true` if every point within `radius_m` of `centre_ned_m` has its path distance `s`
+    /// outside `[s0, s1]`. Because `d` is a unit vector, `|s(p) − s(c)| ≤ |p − c|`; the radius
+    /// is widened by `1e−9` relative plus 1 mm so that rounding in the callers' positions cannot
+    /// put a point inside.
+    #[inline]
+    pub fn clear_of(&self, centre_ned_m: [f64; 3], radius_m: f64, s0: f64, s1: f64) -> bool {
+        let s = self.distance(centre_ned_m);
+        let r = radius_m * (1.0 + 1e-9) + 1e-3;
+        s + r < s0 || s - r > s1
+    }
+
     /// Path-axis velocity `[u along, v right, w down]` to NED.
     #[inline]
     pub fn to_ned(&self, uvw: [f64; 3]) -> [f64; 3] {
@@ -114,6 +132,12 @@ impl GustField for DiscreteGustField {
         let up = self.gust.velocity_tas_mps(self.path.distance(pos_ned_m));
         [0.0, 0.0, -up]
     }
+
+    /// Zero outside `0 ≤ s ≤ 2H` (the support of `atmos::cs25::DiscreteGust::shape`).
+    fn is_zero_near(&self, _t_s: f64, centre_ned_m: [f64; 3], radius_m: f64) -> bool {
+        self.path
+            .clear_of(centre_ned_m, radius_m, 0.0, 2.0 * self.gust.h_m)
+    }
 }
 
 /// A vertical 1 − cos gust of amplitude `w_up_mps` (m/s, up positive) and gradient `h_m` starting at
@@ -137,5 +161,47 @@ impl GustField for OneMinusCosine {
             0.0
         };
         [0.0, 0.0, -up]
+    }
+
+    /// Zero outside `0 ≤ s ≤ 2H`.
+    fn is_zero_near(&self, _t_s: f64, centre_ned_m: [f64; 3], radius_m: f64) -> bool {
+        self.path
+            .clear_of(centre_ned_m, radius_m, 0.0, 2.0 * self.h_m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_near_means_zero_at_every_point_of_the_ball() {
+        let g = OneMinusCosine {
+            w_up_mps: 5.0,
+            h_m: 100.0,
+            path: PathLine::new([2000.0, 50.0, 0.0], 0.3),
+        };
+        let r = 40.0;
+        let mut seen = [false; 2];
+        for i in 0..400 {
+            // Centres along the path before, inside and after the gust.
+            let s = -100.0 + i as f64 * 1.0;
+            let c = [2000.0 + s * 0.3f64.cos(), 50.0 + s * 0.3f64.sin(), -3000.0];
+            let clear = g.is_zero_near(0.0, c, r);
+            seen[clear as usize] = true;
+            if clear {
+                for j in 0..200 {
+                    let (a, b) = (j as f64 * 0.7, j as f64 * 1.3);
+                    let d = [a.cos() * b.sin(), a.sin() * b.sin(), b.cos()];
+                    let p = [c[0] + r * d[0], c[1] + r * d[1], c[2] + r * d[2]];
+                    assert_eq!(g.velocity_ned(0.0, p)[2], 0.0, "s {s}");
+                }
+            } else {
+                // Not clear: some point of the ball is within the gust's extent.
+                assert!(s + r >= -1e-3 && s - r <= 200.0 + 1e-3, "s {s}");
+            }
+        }
+        assert_eq!(seen, [true, true]);
+        assert!(!NoGust.is_calm() || NoGust.is_zero_near(0.0, [0.0; 3], 1e9));
     }
 }
