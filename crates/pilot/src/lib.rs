@@ -34,7 +34,7 @@ pub mod task;
 
 pub use element::{ControlledElement, Gearing};
 pub use error::{PilotError, Result};
-pub use filter::DiscreteAxis;
+pub use filter::{DiscreteAxis, DualAxisStep};
 pub use forcing::{ForcingConfig, Sine, SumOfSines};
 pub use loop_analysis::{axis_margins, check_stability, closed_loop, Axis, LoopMargins};
 pub use model::{axis_ss, dual_ss};

@@ -32,6 +32,39 @@ pub const AXIS_STATE_NAMES: [&str; 9] = [
     "x_f1", "x_f2", "x_e", "x_edot", "x_d1", "x_d2", "x_n1", "x_n2", "x_n3",
 ];
 
+/// Structural sparsity of Eq. 23: for each state row, the half-open range of state columns of
+/// `A` that can be non-zero. The feed-forward (`x_f`), error (`x_e`) and error-rate (`x_ė`)
+/// blocks are driven only by themselves, the delay (`x_d`) by those and itself, the
+/// neuromuscular block (`x_n`) by everything: `A` is block lower triangular, and so is
+/// `e^(A dt)` (a power series of block lower triangular matrices).
+pub const A_ROW_COLUMNS: [(usize, usize); AXIS_STATES] = [
+    (0, 2),
+    (0, 2),
+    (2, 3),
+    (3, 4),
+    (0, 6),
+    (0, 6),
+    (0, 9),
+    (0, 9),
+    (0, 9),
+];
+/// For each state row, the half-open range of inputs `[r, e, ė]` of `B` that can be non-zero
+/// (`x_f` sees `r`, `x_e` sees `e`, `x_ė` sees `ė`, the delay and neuromuscular blocks all
+/// three through `u_d`); the ZOH input matrix `∫ e^(A s) ds B` keeps the same pattern.
+pub const B_ROW_INPUTS: [(usize, usize); AXIS_STATES] = [
+    (0, 1),
+    (0, 1),
+    (1, 2),
+    (2, 3),
+    (0, 3),
+    (0, 3),
+    (0, 3),
+    (0, 3),
+    (0, 3),
+];
+/// The states `C` reads: the stick is the neuromuscular output `C_n x_n`.
+pub const C_COLUMNS: (usize, usize) = (6, 9);
+
 /// `A` (9×9), `B` (9×3) and `C` (1×9) of Eq. 23 as fixed-size matrices (`D = 0`).
 pub type AxisMatrices = (SMatrix<f64, 9, 9>, SMatrix<f64, 9, 3>, SMatrix<f64, 1, 9>);
 

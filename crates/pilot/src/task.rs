@@ -13,12 +13,12 @@
 use crate::element::ControlledElement;
 use crate::element_step::{ElementStep, Fixed, General, Ports};
 use crate::error::{PilotError, Result};
-use crate::filter::DiscreteAxis;
+use crate::filter::{DiscreteAxis, DualAxisStep};
 use crate::forcing::{SinesSampler, SumOfSines};
 use crate::loop_analysis::{axis_margins, check_stability, Axis, LoopMargins};
 use crate::params::PilotParams;
 use crate::remnant::Remnant;
-use nalgebra::{SVector, Vector3};
+use nalgebra::Vector3;
 use serde::Serialize;
 
 /// Demand and forcing of one axis.
@@ -231,8 +231,6 @@ impl DelayLine {
 }
 
 struct AxisState<'a> {
-    pilot: DiscreteAxis,
-    x: SVector<f64, 9>,
     remnant: Remnant,
     delay: DelayLine,
     demand: Option<&'a [f64]>,
@@ -328,9 +326,11 @@ fn run_loop<E: ElementStep>(
 ) -> Result<TaskRun> {
     let dt = spec.dt_s;
     let steps = (spec.duration_s / dt).round() as usize + 1;
-    let mk = |p: &crate::params::AxisParams, task: &'_ AxisTask, var: f64, stream: u64| AxisState {
-        pilot: DiscreteAxis::new(p, dt),
-        x: SVector::zeros(),
+    let mut pilots = DualAxisStep::new(
+        &DiscreteAxis::new(&params.pitch, dt),
+        &DiscreteAxis::new(&params.roll, dt),
+    );
+    let mk = |task: &'_ AxisTask, var: f64, stream: u64| AxisState {
         remnant: Remnant::new(var, params.remnant.filter_tau_s, dt, spec.seed, stream),
         delay: DelayLine::new(spec.display_delay_s, dt),
         demand: None,
@@ -339,19 +339,18 @@ fn run_loop<E: ElementStep>(
         rec: AxisRecord::with_capacity(steps),
     };
     let mut ax = [
-        mk(&params.pitch, &spec.pitch, params.remnant.pitch_variance, 0),
-        mk(&params.roll, &spec.roll, params.remnant.roll_variance, 1),
+        mk(&spec.pitch, params.remnant.pitch_variance, 0),
+        mk(&spec.roll, params.remnant.roll_variance, 1),
     ];
     ax[0].demand = spec.pitch.demand_rad.as_deref();
     ax[1].demand = spec.roll.demand_rad.as_deref();
-    let mut t = Vec::with_capacity(steps);
-    for k in 0..steps {
-        let tk = k as f64 * dt;
-        t.push(tk);
+    let t: Vec<f64> = (0..steps).map(|k| k as f64 * dt).collect();
+    for (k, &tk) in t.iter().enumerate() {
         // 1. stick from the pilot state (strictly proper) plus remnant, saturated
         let mut stick = [0.0; 2];
+        let model_stick = pilots.output();
         for (i, a) in ax.iter_mut().enumerate() {
-            let m = a.pilot.output(&a.x);
+            let m = model_stick[i];
             let n = a.remnant.next_sample();
             stick[i] = (m + n).clamp(-1.0, 1.0);
             a.rec.model_stick.push(m);
@@ -365,6 +364,7 @@ fn run_loop<E: ElementStep>(
         ];
         let y_ce = ce.output(u_ce);
         // 3. errors, display delay, pilot update
+        let mut u = [[0.0; 2]; 3];
         for (i, a) in ax.iter_mut().enumerate() {
             let (mut r, mut rdot) = a.demand_at(k, dt);
             if let Some(s) = a.target.as_mut() {
@@ -385,17 +385,19 @@ fn run_loop<E: ElementStep>(
             let e = r - att - d;
             let edot = rdot - rate - ddot;
             let shown = a.delay.push(Vector3::new(r, e, edot));
-            let u = Vector3::new(
-                if spec.feedforward { shown[0] } else { 0.0 },
-                shown[1],
-                shown[2],
-            );
-            a.pilot.advance(&mut a.x, &u);
+            for (u, shown) in u.iter_mut().zip(shown.iter()) {
+                u[i] = *shown;
+            }
             a.rec.demand.push(shown[0]);
             a.rec.error.push(shown[1]);
             a.rec.error_rate.push(shown[2]);
             a.rec.attitude.push(att);
             a.rec.disturbance.push(d);
+        }
+        if spec.feedforward {
+            pilots.advance::<true>(u);
+        } else {
+            pilots.advance::<false>(u);
         }
         ce.advance(u_ce);
     }
