@@ -1,9 +1,9 @@
 //! The lifting-strip equations of [`super::strip`] evaluated for many strips at once, in
 //! structure-of-arrays form so that the loops vectorise across strips.
 //!
-//! Per-element 3-vectors live in [`AeroWork`] as one array of `3 n₄` values, axis-major:
-//! component `a` of element `k` at `a·n₄ + k` (`n₄` the element count rounded up to a multiple
-//! of 4; padding lanes stay zero). A lifting strip is evaluated in three passes over the strips
+//! Per-element 3-vectors live in [`AeroWork`] as one array of `3 n₄` values (zero-padded to
+//! whole chunks of the mode-shape products), axis-major: component `a` of element `k` at
+//! `a·n₄ + k` (`n₄` the element count rounded up to a multiple of 4; padding lanes stay zero). A lifting strip is evaluated in three passes over the strips
 //! of a surface range, each a branch-free loop:
 //!
 //! 1. [`LiftingTable::inputs`] — rotated section axes, `u_c`, `u_n`, `V_p`, `α`, `α_g`, `α_m`,
@@ -121,6 +121,88 @@ impl RateRow {
     }
 }
 
+/// `true` if the processor runs the AVX2 forms of [`avx2`].
+#[inline(always)]
+fn avx2_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// The lane sums of [`AeroWork::resultant`]: `Σ_c F`, `Σ_c M + r × F` per lane, over the
+/// chunks of the axis arrays `f`, `m`, `r`.
+#[inline(always)]
+fn resultant_portable(
+    f: [&[[f64; 4]]; 3],
+    m: [&[[f64; 4]]; 3],
+    r: [&[[f64; 4]]; 3],
+) -> [[f64; 4]; 6] {
+    let mut acc = [[0.0; 4]; 6];
+    for c in 0..f[0].len() {
+        let (fx, fy, fz) = (f[0][c], f[1][c], f[2][c]);
+        let (mx, my, mz) = (m[0][c], m[1][c], m[2][c]);
+        let (rx, ry, rz) = (r[0][c], r[1][c], r[2][c]);
+        for l in 0..4 {
+            acc[0][l] += fx[l];
+            acc[1][l] += fy[l];
+            acc[2][l] += fz[l];
+            acc[3][l] += mx[l] + (ry[l] * fz[l] - rz[l] * fy[l]);
+            acc[4][l] += my[l] + (rz[l] * fx[l] - rx[l] * fz[l]);
+            acc[5][l] += mz[l] + (rx[l] * fy[l] - ry[l] * fx[l]);
+        }
+    }
+    acc
+}
+
+/// Inputs and outputs of the indicial-rate loop for a range of strips (equal lengths): airspeed
+/// `V_p`, `α_c`, `α_g`, `α_m`, `q` and the lift slope in; `c_n,nc`, `c_m,unsteady` and the
+/// attached-flow `c_l` out.
+pub(crate) struct RateIo<'a> {
+    pub vp: &'a [f64],
+    pub alpha_c: &'a [f64],
+    pub alpha_g: &'a [f64],
+    pub alpha_m: &'a [f64],
+    pub q: &'a [f64],
+    pub slope: &'a [f64],
+    pub cn_nc: &'a mut [f64],
+    pub cm_unsteady: &'a mut [f64],
+    pub cl: &'a mut [f64],
+}
+
+/// The portable per-strip indicial rates (see [`LiftingTable::rates`]).
+fn rates_portable(xs: &[f64], ds: &mut [f64], rows: &[RateRow], io: RateIo<'_>) {
+    use idx::*;
+    const NS: usize = N_SECTION_STATES;
+    let states = xs
+        .as_chunks::<NS>()
+        .0
+        .iter()
+        .zip(ds.as_chunks_mut::<NS>().0);
+    let n = io.cl.len();
+    for (j, ((xl, dl), row)) in states.zip(rows).enumerate().take(n) {
+        let (v, ac, ag) = (io.vp[j], io.alpha_c[j], io.alpha_g[j]);
+        let input = [ac, ac, ag, ag, io.alpha_m[j], io.q[j], io.q[j], io.q[j]];
+        // e = A ⊙ input − x, ẋ = (λ V) ⊙ e (the lags with unit gain give e = input − x).
+        let mut e = [0.0; NS];
+        for i in 0..NS {
+            e[i] = row.gain[i] * input[i] - xl[i];
+        }
+        for i in 0..NS {
+            dl[i] = row.lam_per_v[i] * v * e[i];
+        }
+        let alpha_e = row.c_alpha * ac + xl[Z1] + xl[Z2] + row.c_gust * ag + xl[G1] + xl[G2];
+        let im = row.inv_mach;
+        io.cn_nc[j] = im * (4.0 * e[XA] + e[XQ]);
+        io.cm_unsteady[j] = -im * (e[XA] + 7.0 / 12.0 * e[XMQ]) - row.cmq_circ * xl[XCQ];
+        io.cl[j] = io.slope[j] * alpha_e;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[path = "kernel_avx2.rs"]
+mod avx2;
+
 /// Constants of every lifting strip, one array entry per strip (element order). Strip `k` owns
 /// the aero states `8k .. 8k + 8` (the lifting strips lead the element and state lists).
 #[derive(Debug, Clone, Default)]
@@ -237,15 +319,17 @@ impl AeroWork {
     pub fn new(n: usize, n_lift: usize, n_states: usize) -> Self {
         let n4 = padded(n);
         let v = |m: usize| vec![0.0; m];
+        // Lane arrays padded to whole chunks of the mode-shape products.
+        let nl = (3 * n4).div_ceil(crate::dynamics::shapes::LANES) * crate::dynamics::shapes::LANES;
         Self {
             n,
             n4,
-            vel: v(3 * n4),
-            gust: v(3 * n4),
-            rot: v(3 * n4),
-            omega: v(3 * n4),
-            force: v(3 * n4),
-            moment: v(3 * n4),
+            vel: v(nl),
+            gust: v(nl),
+            rot: v(nl),
+            omega: v(nl),
+            force: v(nl),
+            moment: v(nl),
             downwash_rad: v(n_lift),
             cl: v(n_lift),
             airspeed: v(n),
@@ -281,28 +365,24 @@ impl AeroWork {
     #[inline(always)]
     pub fn resultant(&self, arm: &[f64]) -> ([f64; 3], [f64; 3]) {
         let (n4, nc) = (self.n4, self.n4 / 4);
-        // Axis `a` of a lane array as `nc` chunks of 4 (exact lengths: no bounds checks below).
-        fn ax(v: &[f64], a: usize, n4: usize, nc: usize) -> &[[f64; 4]] {
-            &v[a * n4..(a + 1) * n4].as_chunks::<4>().0[..nc]
+        // Axis `a` of a lane array as `nc` chunks of 4.
+        fn ax(v: &[f64], n4: usize, nc: usize) -> [&[[f64; 4]]; 3] {
+            std::array::from_fn(|a| &v[a * n4..(a + 1) * n4].as_chunks::<4>().0[..nc])
         }
-        let (f, m) = (&self.force, &self.moment);
-        let (fx, fy, fz) = (ax(f, 0, n4, nc), ax(f, 1, n4, nc), ax(f, 2, n4, nc));
-        let (mx, my, mz) = (ax(m, 0, n4, nc), ax(m, 1, n4, nc), ax(m, 2, n4, nc));
-        let (rx, ry, rz) = (ax(arm, 0, n4, nc), ax(arm, 1, n4, nc), ax(arm, 2, n4, nc));
-        let mut acc = [[0.0; 4]; 6];
-        for c in 0..nc {
-            let (fx, fy, fz) = (fx[c], fy[c], fz[c]);
-            let (mx, my, mz) = (mx[c], my[c], mz[c]);
-            let (rx, ry, rz) = (rx[c], ry[c], rz[c]);
-            for l in 0..4 {
-                acc[0][l] += fx[l];
-                acc[1][l] += fy[l];
-                acc[2][l] += fz[l];
-                acc[3][l] += mx[l] + (ry[l] * fz[l] - rz[l] * fy[l]);
-                acc[4][l] += my[l] + (rz[l] * fx[l] - rx[l] * fz[l]);
-                acc[5][l] += mz[l] + (rx[l] * fy[l] - ry[l] * fx[l]);
-            }
-        }
+        let (f, m, r) = (
+            ax(&self.force, n4, nc),
+            ax(&self.moment, n4, nc),
+            ax(arm, n4, nc),
+        );
+        #[cfg(target_arch = "x86_64")]
+        let acc = if avx2_available() {
+            // SAFETY: the processor supports AVX2 (checked just above).
+            unsafe { avx2::resultant(f, m, r) }
+        } else {
+            resultant_portable(f, m, r)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let acc = resultant_portable(f, m, r);
         let s = |a: [f64; 4]| (a[0] + a[1]) + (a[2] + a[3]);
         (
             [s(acc[0]), s(acc[1]), s(acc[2])],
@@ -488,48 +568,32 @@ impl LiftingTable {
     /// states are contiguous, so its derivatives are one 8-wide operation (see [`RateRow`]).
     #[inline(always)]
     pub fn rates(&self, range: Range<usize>, x: &[f64], dx: &mut [f64], w: &mut AeroWork) {
-        use idx::*;
         const NS: usize = N_SECTION_STATES;
         let r = range.clone();
         let xs = &x[r.start * NS..r.end * NS];
         let ds = &mut dx[r.start * NS..r.end * NS];
-        let n = r.len();
         let rows = &self.rate_rows[r.clone()];
-        let (vp, acs, ags) = (
-            &w.vp[r.clone()],
-            &w.alpha_c[r.clone()],
-            &w.alpha_g[r.clone()],
-        );
-        let (ams, qs, slope) = (
-            &w.alpha_m[r.clone()],
-            &w.q[r.clone()],
-            &self.lift_slope[r.clone()],
-        );
-        let (cn_nc, cm_u) = (&mut w.cn_nc[r.clone()], &mut w.cm_unsteady[r.clone()]);
-        let cl = &mut w.cl[r.clone()];
-        let states = xs
-            .as_chunks::<NS>()
-            .0
-            .iter()
-            .zip(ds.as_chunks_mut::<NS>().0);
-        for (j, ((xl, dl), row)) in states.zip(rows).enumerate().take(n) {
-            let (v, ac, ag) = (vp[j], acs[j], ags[j]);
-            let input = [ac, ac, ag, ag, ams[j], qs[j], qs[j], qs[j]];
-            // e = A ⊙ input − x, ẋ = (λ V) ⊙ e (the lags with unit gain give e = input − x).
-            let mut e = [0.0; NS];
-            for i in 0..NS {
-                e[i] = row.gain[i] * input[i] - xl[i];
-            }
-            for i in 0..NS {
-                dl[i] = row.lam_per_v[i] * v * e[i];
-            }
-            let alpha_e = row.c_alpha * ac + xl[Z1] + xl[Z2] + row.c_gust * ag + xl[G1] + xl[G2];
-            let im = row.inv_mach;
-            cn_nc[j] = im * (4.0 * e[XA] + e[XQ]);
-            cm_u[j] = -im * (e[XA] + 7.0 / 12.0 * e[XMQ]) - row.cmq_circ * xl[XCQ];
-            cl[j] = slope[j] * alpha_e;
+        let io = RateIo {
+            vp: &w.vp[r.clone()],
+            alpha_c: &w.alpha_c[r.clone()],
+            alpha_g: &w.alpha_g[r.clone()],
+            alpha_m: &w.alpha_m[r.clone()],
+            q: &w.q[r.clone()],
+            slope: &self.lift_slope[r.clone()],
+            cn_nc: &mut w.cn_nc[r.clone()],
+            cm_unsteady: &mut w.cm_unsteady[r.clone()],
+            cl: &mut w.cl[r.clone()],
+        };
+        #[cfg(target_arch = "x86_64")]
+        if avx2_available() {
+            // SAFETY: the processor supports AVX2 (checked just above).
+            unsafe { avx2::rates(xs, ds, rows, io) };
+        } else {
+            rates_portable(xs, ds, rows, io);
         }
-        for (c, &m) in cl.iter_mut().zip(&self.cl_max[range]) {
+        #[cfg(not(target_arch = "x86_64"))]
+        rates_portable(xs, ds, rows, io);
+        for (c, &m) in w.cl[r].iter_mut().zip(&self.cl_max[range]) {
             *c = limit_section_lift(*c, m);
         }
     }
@@ -723,6 +787,80 @@ impl BodyTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Pseudo-random numbers in (−1, 1), reproducible.
+    fn noise(n: usize, seed: u64) -> Vec<f64> {
+        let mut z = seed;
+        (0..n)
+            .map(|_| {
+                z = z
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((z >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+            })
+            .collect()
+    }
+
+    /// The AVX2 rates and resultant equal the portable loops bit for bit.
+    #[test]
+    fn avx2_forms_match_the_portable_loops() {
+        if !avx2_available() {
+            return;
+        }
+        let n = 7;
+        let ind = SectionIndicial::new(
+            2.5,
+            0.6,
+            &super::super::indicial::LEISHMAN_NGUYEN,
+            &super::super::indicial::KUSSNER,
+            0.5,
+            true,
+        );
+        let rows = vec![RateRow::new(&ind); n];
+        let xs = noise(8 * n, 1);
+        let inp: Vec<Vec<f64>> = (0..6).map(|i| noise(n, 10 + i)).collect();
+        let run = |avx: bool| {
+            let mut ds = vec![0.0; 8 * n];
+            let (mut cn, mut cm, mut cl) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            let io = RateIo {
+                vp: &inp[0],
+                alpha_c: &inp[1],
+                alpha_g: &inp[2],
+                alpha_m: &inp[3],
+                q: &inp[4],
+                slope: &inp[5],
+                cn_nc: &mut cn,
+                cm_unsteady: &mut cm,
+                cl: &mut cl,
+            };
+            if avx {
+                // SAFETY: AVX2 is available (checked at the top of the test).
+                #[cfg(target_arch = "x86_64")]
+                unsafe {
+                    avx2::rates(&xs, &mut ds, &rows, io)
+                };
+            } else {
+                rates_portable(&xs, &mut ds, &rows, io);
+            }
+            (ds, cn, cm, cl)
+        };
+        let (a, b) = (run(false), run(true));
+        assert!(a == b, "rates differ");
+        assert!(a.0.iter().all(|v| *v != 0.0));
+
+        let nc = 3;
+        let v: Vec<Vec<f64>> = (0..9).map(|i| noise(4 * nc, 20 + i)).collect();
+        let ax = |i: usize| -> [&[[f64; 4]]; 3] {
+            std::array::from_fn(|a| v[3 * i + a].as_chunks::<4>().0)
+        };
+        let p = resultant_portable(ax(0), ax(1), ax(2));
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: AVX2 is available (checked at the top of the test).
+            let q = unsafe { avx2::resultant(ax(0), ax(1), ax(2)) };
+            assert_eq!(p, q);
+        }
+    }
 
     #[test]
     fn atan2_matches_the_c_library() {

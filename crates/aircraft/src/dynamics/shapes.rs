@@ -12,18 +12,67 @@
 //! Q = Uᵀ F + Θᵀ M                          (generalised forces of the element loads)
 //! ```
 //!
-//! Storage is chunk-major, `[chunk][mode][U lanes, Θ lanes]` with [`LANES`] lanes per chunk
+//! Storage is chunk-major, `[chunk][mode][U lanes, Θ lanes]` with [`LANES`] = 8 lanes per chunk
 //! (the last chunk zero-padded), so both products stream through memory once, keep their
 //! accumulators in registers and vectorise across the lanes. The products cost
-//! `O(3 n · nm)` multiply–adds and allocate nothing. On x86-64 processors with AVX2 and FMA
-//! (detected at run time) both products run as explicit 256-bit fused multiply–adds, two
-//! chunks (kinematics) or four modes (projection) at a time; they then differ from the portable
+//! `O(3 n · nm)` multiply–adds and allocate nothing.
+//!
+//! Three implementations, chosen at run time ([`Kernel::detect`]): portable loops; AVX2 + FMA
+//! (a chunk as two 256-bit halves); AVX-512F (a chunk as one 512-bit vector). The two vector
+//! kernels perform the same fused multiply–adds in the same order on every lane and the same
+//! final reduction, so their results are identical bit for bit; they differ from the portable
 //! loops by the rounding of the fused operations only.
 
-/// Lanes per chunk (one 256-bit vector of `f64`).
-pub const LANES: usize = 4;
+/// Lanes per chunk (one 512-bit vector, or two 256-bit vectors, of `f64`).
+pub const LANES: usize = 8;
 
-type Lane = [f64; LANES];
+/// One chunk's lanes of one mode (aligned to a cache line).
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct Lane([f64; LANES]);
+
+/// `((l₀ + l₁) + (l₂ + l₃)) + ((l₄ + l₅) + (l₆ + l₇))`: the reduction every kernel uses.
+#[inline(always)]
+fn sum8(l: &[f64; LANES]) -> f64 {
+    ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]))
+}
+
+/// An implementation of the products.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernel {
+    /// Plain loops (any processor).
+    Portable,
+    /// 256-bit AVX2 with fused multiply–adds.
+    Avx2Fma,
+    /// 512-bit AVX-512F.
+    Avx512,
+}
+
+impl Kernel {
+    /// `true` if the processor can run this kernel.
+    pub fn is_available(self) -> bool {
+        match self {
+            Kernel::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2Fma => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+            }
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            #[cfg(not(target_arch = "x86_64"))]
+            _ => false,
+        }
+    }
+
+    /// The fastest kernel this processor runs.
+    pub fn detect() -> Self {
+        [Kernel::Avx512, Kernel::Avx2Fma]
+            .into_iter()
+            .find(|k| k.is_available())
+            .unwrap_or(Kernel::Portable)
+    }
+}
 
 /// Mode shapes at the element reference points (see the module docs).
 #[derive(Debug, Clone)]
@@ -32,6 +81,8 @@ pub struct ElementShapes {
     n_lanes: usize,
     /// `[chunk · n_modes + mode] = [U lanes, Θ lanes]`.
     data: Vec<[Lane; 2]>,
+    /// The kernel detected at construction (re-checked before every vector call).
+    kernel: Kernel,
 }
 
 impl ElementShapes {
@@ -40,15 +91,15 @@ impl ElementShapes {
         let n4 = crate::aero::kernel::padded(n_elements);
         let n_lanes = 3 * n4;
         let n_chunks = n_lanes.div_ceil(LANES);
-        let mut data = vec![[[0.0; LANES]; 2]; n_chunks * n_modes];
+        let mut data = vec![[Lane::default(); 2]; n_chunks * n_modes];
         for k in 0..n_elements {
             for i in 0..n_modes {
                 let s = shapes[k * n_modes + i];
                 for a in 0..3 {
                     let j = a * n4 + k;
                     let d = &mut data[(j / LANES) * n_modes + i];
-                    d[0][j % LANES] = s[a];
-                    d[1][j % LANES] = s[3 + a];
+                    d[0].0[j % LANES] = s[a];
+                    d[1].0[j % LANES] = s[3 + a];
                 }
             }
         }
@@ -56,6 +107,7 @@ impl ElementShapes {
             n_modes,
             n_lanes,
             data,
+            kernel: Kernel::detect(),
         }
     }
 
@@ -75,30 +127,57 @@ impl ElementShapes {
         vel: &mut [f64],
         rate: &mut [f64],
     ) {
+        self.kinematics_with(self.kernel, eta, eta_dot, rot, vel, rate);
+    }
+
+    /// [`Self::kinematics`] by `kernel` (the portable loops if the processor lacks it).
+    #[inline(always)]
+    fn kinematics_with(
+        &self,
+        kernel: Kernel,
+        eta: &[f64],
+        eta_dot: &[f64],
+        rot: &mut [f64],
+        vel: &mut [f64],
+        rate: &mut [f64],
+    ) {
         let nm = self.n_modes;
         let (eta, eta_dot) = (&eta[..nm], &eta_dot[..nm]);
         let np = self.padded_lanes();
         let (rot, vel, rate) = (&mut rot[..np], &mut vel[..np], &mut rate[..np]);
+        let out = (rot, vel, rate);
         #[cfg(target_arch = "x86_64")]
-        if fma::available() {
-            // SAFETY: AVX2 and FMA are available (checked just above).
-            unsafe { fma::kinematics(&self.data, nm, eta, eta_dot, rot, vel, rate) };
-            return;
+        match kernel {
+            Kernel::Avx512 if kernel.is_available() => {
+                // SAFETY: AVX-512F is available (checked by the guard).
+                unsafe { avx512::kinematics(&self.data, nm, eta, eta_dot, out) };
+                return;
+            }
+            Kernel::Avx2Fma if kernel.is_available() => {
+                // SAFETY: AVX2 and FMA are available (checked by the guard).
+                unsafe { avx2::kinematics(&self.data, nm, eta, eta_dot, out) };
+                return;
+            }
+            _ => {}
         }
-        for (c, block) in self.data.chunks_exact(nm).enumerate() {
-            let (mut r, mut v, mut w) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for (i, [u, th]) in block.iter().enumerate() {
-                let (a, b) = (eta[i], eta_dot[i]);
+        let _ = kernel;
+        let (rot, vel, rate) = out;
+        let outs = rot
+            .as_chunks_mut::<LANES>()
+            .0
+            .iter_mut()
+            .zip(vel.as_chunks_mut::<LANES>().0)
+            .zip(rate.as_chunks_mut::<LANES>().0);
+        for (block, ((r, v), w)) in self.data.chunks_exact(nm.max(1)).zip(outs) {
+            let (mut rr, mut vv, mut ww) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for ([u, th], (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
                 for l in 0..LANES {
-                    r[l] += a * th[l];
-                    v[l] += b * u[l];
-                    w[l] += b * th[l];
+                    rr[l] += a * th.0[l];
+                    vv[l] += b * u.0[l];
+                    ww[l] += b * th.0[l];
                 }
             }
-            let s = c * LANES;
-            rot[s..s + LANES].copy_from_slice(&r);
-            vel[s..s + LANES].copy_from_slice(&v);
-            rate[s..s + LANES].copy_from_slice(&w);
+            (*r, *v, *w) = (rr, vv, ww);
         }
     }
 
@@ -107,116 +186,101 @@ impl ElementShapes {
     /// one lane-wise accumulated dot product per mode.
     #[inline(always)]
     pub fn project(&self, force: &[f64], moment: &[f64], q: &mut [f64]) {
+        self.project_with(self.kernel, force, moment, q);
+    }
+
+    /// [`Self::project`] by `kernel` (the portable loops if the processor lacks it).
+    #[inline(always)]
+    fn project_with(&self, kernel: Kernel, force: &[f64], moment: &[f64], q: &mut [f64]) {
         let nm = self.n_modes;
-        let n_chunks = self.data.len() / nm.max(1);
-        let (force, moment) = (&force[..n_chunks * LANES], &moment[..n_chunks * LANES]);
+        let np = self.padded_lanes();
+        let (force, moment, q) = (&force[..np], &moment[..np], &mut q[..nm]);
         #[cfg(target_arch = "x86_64")]
-        if fma::available() {
-            // SAFETY: AVX2 and FMA are available (checked just above).
-            unsafe { fma::project(&self.data, nm, force, moment, &mut q[..nm]) };
-            return;
+        match kernel {
+            Kernel::Avx512 if kernel.is_available() => {
+                // SAFETY: AVX-512F is available (checked by the guard).
+                unsafe { avx512::project(&self.data, nm, force, moment, q) };
+                return;
+            }
+            Kernel::Avx2Fma if kernel.is_available() => {
+                // SAFETY: AVX2 and FMA are available (checked by the guard).
+                unsafe { avx2::project(&self.data, nm, force, moment, q) };
+                return;
+            }
+            _ => {}
         }
-        for (i, qi) in q[..nm].iter_mut().enumerate() {
+        let _ = kernel;
+        let lanes = force.as_chunks::<LANES>().0;
+        let lanes = lanes.iter().zip(moment.as_chunks::<LANES>().0);
+        for (i, qi) in q.iter_mut().enumerate() {
             let mut acc = [0.0; LANES];
-            for (c, (f, m)) in force
-                .chunks_exact(LANES)
-                .zip(moment.chunks_exact(LANES))
-                .enumerate()
-            {
-                let [u, th] = &self.data[c * nm + i];
+            for ((f, m), block) in lanes.clone().zip(self.data.chunks_exact(nm)) {
+                let [u, th] = &block[i];
                 for l in 0..LANES {
-                    acc[l] += u[l] * f[l] + th[l] * m[l];
+                    acc[l] += u.0[l] * f[l] + th.0[l] * m[l];
                 }
             }
-            *qi += (acc[0] + acc[1]) + (acc[2] + acc[3]);
+            *qi += sum8(&acc);
         }
     }
 }
 
-/// The products with explicit AVX2/FMA intrinsics.
+/// The products with 256-bit AVX2/FMA intrinsics: a chunk as two halves.
 #[cfg(target_arch = "x86_64")]
-mod fma {
-    use super::{Lane, LANES};
+mod avx2 {
+    use super::{sum8, Lane, LANES};
     use std::arch::x86_64::{
         __m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_setzero_pd,
         _mm256_storeu_pd,
     };
 
-    /// `true` if the processor has AVX2 and FMA.
-    #[inline]
-    pub fn available() -> bool {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    /// Lanes `4h .. 4h + 4` of `a` (`h` = 0 or 1).
+    #[inline(always)]
+    fn half(a: &[f64; LANES], h: usize) -> __m256d {
+        let p = a[4 * h..4 * h + 4].as_ptr();
+        // SAFETY: `p` points to four readable f64 (the slice above; unaligned load).
+        unsafe { _mm256_loadu_pd(p) }
     }
 
+    /// Store `v` into lanes `4h .. 4h + 4` of `out`.
     #[inline(always)]
-    fn load(a: &Lane) -> __m256d {
-        // SAFETY: `a` is four readable f64 (unaligned load).
-        unsafe { _mm256_loadu_pd(a.as_ptr()) }
+    fn store(out: &mut [f64; LANES], h: usize, v: __m256d) {
+        let p = out[4 * h..4 * h + 4].as_mut_ptr();
+        // SAFETY: `p` points to four writable f64 (the slice above; unaligned store).
+        unsafe { _mm256_storeu_pd(p, v) }
     }
 
-    #[inline(always)]
-    fn store(out: &mut [f64], v: __m256d) {
-        let out = &mut out[..LANES];
-        // SAFETY: `out` has four writable f64 (checked by the slice above).
-        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) }
-    }
+    type Out<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
 
     /// See [`super::ElementShapes::kinematics`]; outputs have `LANES · data.len() / nm` entries.
     #[target_feature(enable = "avx2,fma")]
-    pub fn kinematics(
-        data: &[[Lane; 2]],
-        nm: usize,
-        eta: &[f64],
-        eta_dot: &[f64],
-        rot: &mut [f64],
-        vel: &mut [f64],
-        rate: &mut [f64],
-    ) {
-        let n_chunks = data.len() / nm.max(1);
-        let mut c = 0;
-        while c + 2 <= n_chunks {
-            let (b0, b1) = (
-                &data[c * nm..(c + 1) * nm],
-                &data[(c + 1) * nm..(c + 2) * nm],
-            );
+    pub fn kinematics(data: &[[Lane; 2]], nm: usize, eta: &[f64], eta_dot: &[f64], out: Out) {
+        let (rot, vel, rate) = out;
+        let outs = rot
+            .as_chunks_mut::<LANES>()
+            .0
+            .iter_mut()
+            .zip(vel.as_chunks_mut::<LANES>().0)
+            .zip(rate.as_chunks_mut::<LANES>().0);
+        for (block, ((r, v), w)) in data.chunks_exact(nm.max(1)).zip(outs) {
             let z = _mm256_setzero_pd();
             let (mut r0, mut r1, mut v0, mut v1, mut w0, mut w1) = (z, z, z, z, z, z);
-            for i in 0..nm {
-                let (a, b) = (_mm256_set1_pd(eta[i]), _mm256_set1_pd(eta_dot[i]));
-                let ([u0, t0], [u1, t1]) = (&b0[i], &b1[i]);
-                let (t0, t1) = (load(t0), load(t1));
+            for ([u, th], (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
+                let (a, b) = (_mm256_set1_pd(a), _mm256_set1_pd(b));
+                let (t0, t1) = (half(&th.0, 0), half(&th.0, 1));
                 r0 = _mm256_fmadd_pd(a, t0, r0);
                 r1 = _mm256_fmadd_pd(a, t1, r1);
-                v0 = _mm256_fmadd_pd(b, load(u0), v0);
-                v1 = _mm256_fmadd_pd(b, load(u1), v1);
+                v0 = _mm256_fmadd_pd(b, half(&u.0, 0), v0);
+                v1 = _mm256_fmadd_pd(b, half(&u.0, 1), v1);
                 w0 = _mm256_fmadd_pd(b, t0, w0);
                 w1 = _mm256_fmadd_pd(b, t1, w1);
             }
-            let s = c * LANES;
-            store(&mut rot[s..], r0);
-            store(&mut rot[s + LANES..], r1);
-            store(&mut vel[s..], v0);
-            store(&mut vel[s + LANES..], v1);
-            store(&mut rate[s..], w0);
-            store(&mut rate[s + LANES..], w1);
-            c += 2;
-        }
-        if c < n_chunks {
-            let b0 = &data[c * nm..(c + 1) * nm];
-            let z = _mm256_setzero_pd();
-            let (mut r0, mut v0, mut w0) = (z, z, z);
-            for i in 0..nm {
-                let (a, b) = (_mm256_set1_pd(eta[i]), _mm256_set1_pd(eta_dot[i]));
-                let [u0, t0] = &b0[i];
-                let t0 = load(t0);
-                r0 = _mm256_fmadd_pd(a, t0, r0);
-                v0 = _mm256_fmadd_pd(b, load(u0), v0);
-                w0 = _mm256_fmadd_pd(b, t0, w0);
-            }
-            let s = c * LANES;
-            store(&mut rot[s..], r0);
-            store(&mut vel[s..], v0);
-            store(&mut rate[s..], w0);
+            store(r, 0, r0);
+            store(r, 1, r1);
+            store(v, 0, v0);
+            store(v, 1, v1);
+            store(w, 0, w0);
+            store(w, 1, w1);
         }
     }
 
@@ -245,20 +309,116 @@ mod fma {
         moment: &[f64],
         q: &mut [f64],
     ) {
-        let mut acc = [_mm256_setzero_pd(); G];
-        let lanes = force.chunks_exact(LANES).zip(moment.chunks_exact(LANES));
+        let mut acc = [[_mm256_setzero_pd(); 2]; G];
+        let lanes = force.as_chunks::<LANES>().0.iter();
+        let lanes = lanes.zip(moment.as_chunks::<LANES>().0);
         for ((f, m), block) in lanes.zip(data.chunks_exact(nm)) {
-            let f = load(f.try_into().expect("lane"));
-            let m = load(m.try_into().expect("lane"));
+            for h in 0..2 {
+                let (f, m) = (half(f, h), half(m, h));
+                for (j, a) in acc.iter_mut().enumerate() {
+                    let [u, th] = &block[g + j];
+                    let t = _mm256_fmadd_pd(half(&th.0, h), m, a[h]);
+                    a[h] = _mm256_fmadd_pd(half(&u.0, h), f, t);
+                }
+            }
+        }
+        for (j, a) in acc.iter().enumerate() {
+            let mut l = [0.0; LANES];
+            store(&mut l, 0, a[0]);
+            store(&mut l, 1, a[1]);
+            q[g + j] += sum8(&l);
+        }
+    }
+}
+
+/// The products with 512-bit AVX-512F intrinsics: a chunk as one vector, the same operations
+/// per lane as [`avx2`].
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{sum8, Lane, LANES};
+    use std::arch::x86_64::{
+        __m512d, _mm512_fmadd_pd, _mm512_loadu_pd, _mm512_set1_pd, _mm512_setzero_pd,
+        _mm512_storeu_pd,
+    };
+
+    #[inline(always)]
+    fn load(a: &[f64; LANES]) -> __m512d {
+        // SAFETY: `a` is eight readable f64 (unaligned load).
+        unsafe { _mm512_loadu_pd(a.as_ptr()) }
+    }
+
+    #[inline(always)]
+    fn store(out: &mut [f64; LANES], v: __m512d) {
+        // SAFETY: `out` is eight writable f64 (unaligned store).
+        unsafe { _mm512_storeu_pd(out.as_mut_ptr(), v) }
+    }
+
+    type Out<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
+
+    /// See [`super::ElementShapes::kinematics`].
+    #[target_feature(enable = "avx512f")]
+    pub fn kinematics(data: &[[Lane; 2]], nm: usize, eta: &[f64], eta_dot: &[f64], out: Out) {
+        let (rot, vel, rate) = out;
+        let outs = rot
+            .as_chunks_mut::<LANES>()
+            .0
+            .iter_mut()
+            .zip(vel.as_chunks_mut::<LANES>().0)
+            .zip(rate.as_chunks_mut::<LANES>().0);
+        for (block, ((r, v), w)) in data.chunks_exact(nm.max(1)).zip(outs) {
+            let z = _mm512_setzero_pd();
+            let (mut rr, mut vv, mut ww) = (z, z, z);
+            for ([u, th], (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
+                let (a, b) = (_mm512_set1_pd(a), _mm512_set1_pd(b));
+                let t = load(&th.0);
+                rr = _mm512_fmadd_pd(a, t, rr);
+                vv = _mm512_fmadd_pd(b, load(&u.0), vv);
+                ww = _mm512_fmadd_pd(b, t, ww);
+            }
+            store(r, rr);
+            store(v, vv);
+            store(w, ww);
+        }
+    }
+
+    /// See [`super::ElementShapes::project`].
+    #[target_feature(enable = "avx512f")]
+    pub fn project(data: &[[Lane; 2]], nm: usize, force: &[f64], moment: &[f64], q: &mut [f64]) {
+        let mut g = 0;
+        while g + 4 <= nm {
+            group::<4>(data, nm, g, force, moment, q);
+            g += 4;
+        }
+        while g < nm {
+            group::<1>(data, nm, g, force, moment, q);
+            g += 1;
+        }
+    }
+
+    /// Modes `g..g + G` of [`project`].
+    #[target_feature(enable = "avx512f")]
+    fn group<const G: usize>(
+        data: &[[Lane; 2]],
+        nm: usize,
+        g: usize,
+        force: &[f64],
+        moment: &[f64],
+        q: &mut [f64],
+    ) {
+        let mut acc = [_mm512_setzero_pd(); G];
+        let lanes = force.as_chunks::<LANES>().0.iter();
+        let lanes = lanes.zip(moment.as_chunks::<LANES>().0);
+        for ((f, m), block) in lanes.zip(data.chunks_exact(nm)) {
+            let (f, m) = (load(f), load(m));
             for (j, a) in acc.iter_mut().enumerate() {
                 let [u, th] = &block[g + j];
-                *a = _mm256_fmadd_pd(load(u), f, _mm256_fmadd_pd(load(th), m, *a));
+                *a = _mm512_fmadd_pd(load(&u.0), f, _mm512_fmadd_pd(load(&th.0), m, *a));
             }
         }
         for (j, a) in acc.iter().enumerate() {
             let mut l = [0.0; LANES];
             store(&mut l, *a);
-            q[g + j] += (l[0] + l[1]) + (l[2] + l[3]);
+            q[g + j] += sum8(&l);
         }
     }
 }
@@ -267,6 +427,7 @@ mod fma {
 mod tests {
     use super::*;
 
+    /// Every available kernel against the plain sums; the two vector kernels bit for bit.
     #[test]
     fn products_match_the_plain_sums() {
         let (n, nm) = (7, 11);
@@ -279,8 +440,6 @@ mod tests {
         let n4 = 8;
         let eta: Vec<f64> = (0..nm).map(|i| 0.3 * i as f64 - 0.4).collect();
         let etad: Vec<f64> = (0..nm).map(|i| 1.0 / (1.0 + i as f64)).collect();
-        let (mut r, mut v, mut w) = (vec![0.0; np], vec![0.0; np], vec![0.0; np]);
-        s.kinematics(&eta, &etad, &mut r, &mut v, &mut w);
         let mut f = vec![0.0; np];
         let mut m = vec![0.0; np];
         for k in 0..n {
@@ -289,29 +448,46 @@ mod tests {
                 m[a * n4 + k] = 0.1 * (3 * k + a) as f64;
             }
         }
-        let mut q = vec![1.0; nm];
-        s.project(&f, &m, &mut q);
-        for k in 0..n {
-            for a in 0..3 {
-                let j = a * n4 + k;
-                let sh = |i: usize| shapes[k * nm + i];
-                let er: f64 = (0..nm).map(|i| sh(i)[3 + a] * eta[i]).sum();
-                let ev: f64 = (0..nm).map(|i| sh(i)[a] * etad[i]).sum();
-                let ew: f64 = (0..nm).map(|i| sh(i)[3 + a] * etad[i]).sum();
-                assert!((r[j] - er).abs() < 1e-14 && (v[j] - ev).abs() < 1e-14);
-                assert!((w[j] - ew).abs() < 1e-14);
+        let mut vector_results = Vec::new();
+        let kernels = [Kernel::Portable, Kernel::Avx2Fma, Kernel::Avx512];
+        for kernel in kernels.into_iter().filter(|k| k.is_available()) {
+            let (mut r, mut v, mut w) = (vec![0.0; np], vec![0.0; np], vec![0.0; np]);
+            s.kinematics_with(kernel, &eta, &etad, &mut r, &mut v, &mut w);
+            let mut q = vec![1.0; nm];
+            s.project_with(kernel, &f, &m, &mut q);
+            for k in 0..n {
+                for a in 0..3 {
+                    let j = a * n4 + k;
+                    let sh = |i: usize| shapes[k * nm + i];
+                    let er: f64 = (0..nm).map(|i| sh(i)[3 + a] * eta[i]).sum();
+                    let ev: f64 = (0..nm).map(|i| sh(i)[a] * etad[i]).sum();
+                    let ew: f64 = (0..nm).map(|i| sh(i)[3 + a] * etad[i]).sum();
+                    assert!((r[j] - er).abs() < 1e-14 && (v[j] - ev).abs() < 1e-14);
+                    assert!((w[j] - ew).abs() < 1e-14, "{kernel:?}");
+                }
+            }
+            // Padding lanes stay zero.
+            assert!([&r, &v, &w]
+                .iter()
+                .all(|x| x[3 * n4..].iter().all(|&y| y == 0.0)));
+            for i in 0..nm {
+                let want: f64 = 1.0
+                    + (0..n)
+                        .flat_map(|k| (0..3).map(move |a| (k, a)))
+                        .map(|(k, a)| {
+                            let sh = shapes[k * nm + i];
+                            sh[a] * f[a * n4 + k] + sh[3 + a] * m[a * n4 + k]
+                        })
+                        .sum::<f64>();
+                assert!((q[i] - want).abs() < 1e-13, "{kernel:?} {} {want}", q[i]);
+            }
+            if kernel != Kernel::Portable {
+                vector_results.push((r, v, w, q));
             }
         }
-        for i in 0..nm {
-            let want: f64 = 1.0
-                + (0..n)
-                    .flat_map(|k| (0..3).map(move |a| (k, a)))
-                    .map(|(k, a)| {
-                        let sh = shapes[k * nm + i];
-                        sh[a] * f[a * n4 + k] + sh[3 + a] * m[a * n4 + k]
-                    })
-                    .sum::<f64>();
-            assert!((q[i] - want).abs() < 1e-13, "{} {want}", q[i]);
+        if let [a, b] = &vector_results[..] {
+            assert!(a == b, "AVX2 and AVX-512 kernels differ");
         }
+        assert!(Kernel::detect().is_available());
     }
 }
