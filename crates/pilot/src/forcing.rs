@@ -11,8 +11,10 @@ use crate::error::{param_err, Result};
 use lti::{Complex, TransferFunction};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rustfft::FftPlanner;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
+use std::sync::{LazyLock, Mutex};
 
 /// Measurement window of the default sets, s.
 pub const DEFAULT_PERIOD_S: f64 = 81.92;
@@ -195,9 +197,59 @@ impl SumOfSines {
             .sum()
     }
 
-    /// A fast sampler of value and rate at `t = t0 + k·dt` (rotating phasors, 4 multiplies
-    /// per sine per sample, no trigonometry after setup).
+    /// A fast sampler of value and rate at `t = t0 + k·dt`: one period tabulated by an inverse
+    /// FFT when `T_m` is a whole number of samples (the default sets at 100 Hz: 8192), rotating
+    /// phasors otherwise.
     pub fn sampler(&self, t0: f64, dt: f64) -> SinesSampler {
+        SinesSampler(match self.period_samples(dt) {
+            Some(n) => Sampling::Table {
+                table: self.period_table(t0, n),
+                next: 0,
+            },
+            None => Sampling::Phasors(self.phasors(t0, dt), 0),
+        })
+    }
+
+    /// `T_m / dt` when it is a whole number `N` (to 1e-9) and every `nₖ` lies strictly between
+    /// 0 and `N/2` (each sine resolved on the sample grid), else `None`.
+    fn period_samples(&self, dt: f64) -> Option<usize> {
+        let n = self.period_s / dt;
+        let whole = n.round();
+        let ok = (n - whole).abs() <= 1e-9 * whole
+            && (4.0..=MAX_TABLE as f64).contains(&whole)
+            && self
+                .sines
+                .iter()
+                .all(|s| s.n > 0 && 2.0 * f64::from(s.n) < whole);
+        ok.then_some(whole as usize)
+    }
+
+    /// One period `[value, rate]` at `t = t0 + j·T_m/N`, `j < N`, in one inverse FFT: with
+    /// `ψₖ = 2π nₖ j/N + θₖ`, `θₖ = ωₖ t0 + φₖ`, the complex signal
+    /// `z_j = rate_j + i value_j = Σₖ Aₖωₖ cos ψₖ + i Aₖ sin ψₖ` has the spectrum
+    /// `Z[nₖ] = Aₖ(ωₖ + 1)/2 · e^{iθₖ}`, `Z[N − nₖ] = Aₖ(ωₖ − 1)/2 · e^{−iθₖ}`, and
+    /// `z_j = Σ_m Z[m] e^{2πi m j/N}`.
+    fn period_table(&self, t0: f64, n: usize) -> Vec<[f64; 2]> {
+        let mut z = vec![Complex::new(0.0, 0.0); n];
+        for (k, sine) in self.sines.iter().enumerate() {
+            let (a, om) = (sine.amplitude_deg.to_radians(), self.omega(k));
+            let theta = om * t0 + sine.phase_rad.unwrap_or(0.0);
+            let bin = sine.n as usize;
+            z[bin] += Complex::from_polar(0.5 * a * (om + 1.0), theta);
+            z[n - bin] += Complex::from_polar(0.5 * a * (om - 1.0), -theta);
+        }
+        // one planner for the process: its plans (twiddle tables) are reused by every run
+        static PLANNER: LazyLock<Mutex<FftPlanner<f64>>> =
+            LazyLock::new(|| Mutex::new(FftPlanner::new()));
+        let plan = PLANNER
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .plan_fft_inverse(n);
+        plan.process(&mut z);
+        z.iter().map(|z| [z.im, z.re]).collect()
+    }
+
+    fn phasors(&self, t0: f64, dt: f64) -> Vec<Lane> {
         // padded to whole lanes with silent sines (amplitude 0, rotation 1)
         let silent = Lane {
             re: [1.0; LANES],
@@ -219,11 +271,14 @@ impl SumOfSines {
             g.amp[l] = a;
             g.amp_w[l] = a * om;
         }
-        SinesSampler { lanes, count: 0 }
+        lanes
     }
 }
 
-/// Sines advanced together by [`SinesSampler::next_value_rate`] (vector lanes).
+/// Longest period tabulated by [`SumOfSines::sampler`], samples (2²⁰: 16 MiB of table).
+const MAX_TABLE: usize = 1 << 20;
+
+/// Sines advanced together by the phasor sampler (vector lanes).
 const LANES: usize = 2;
 
 /// [`LANES`] sines: phasors, their per-sample rotations, amplitudes and amplitude × ω.
@@ -237,43 +292,63 @@ struct Lane {
     amp_w: [f64; LANES],
 }
 
-/// Iterates a [`SumOfSines`] on a uniform time grid (values in rad and rad/s). The phasors
-/// `z_k = e^{j(ω_k t + φ_k)}` are advanced by `z_k ← z_k e^{jω_k dt}`; the value is
-/// `Σ A_k Im z_k` and the rate `Σ A_k ω_k Re z_k`. Sines are grouped in fixed-size lanes
-/// (structure of arrays), so the update vectorises and the sums run as independent partial
-/// sums. The phasors are renormalised every 1024 samples (the rotation is not exactly unitary
-/// in floating point).
+/// Iterates a [`SumOfSines`] on a uniform time grid (values in rad and rad/s), built by
+/// [`SumOfSines::sampler`]. Two methods, chosen by the grid:
+/// * **period table** — when `T_m = N dt`, the signal repeats every `N` samples: one period of
+///   value and rate is computed once by an inverse FFT and read cyclically (a load per
+///   sample, exact to FFT rounding);
+/// * **phasors** — otherwise `z_k = e^{j(ω_k t + φ_k)}` are advanced by `z_k ← z_k e^{jω_k dt}`;
+///   the value is `Σ A_k Im z_k` and the rate `Σ A_k ω_k Re z_k`. Sines are grouped in
+///   fixed-size lanes (structure of arrays), so the update vectorises and the sums run as
+///   independent partial sums. The phasors are renormalised every 1024 samples (the rotation
+///   is not exactly unitary in floating point).
 #[derive(Debug, Clone)]
-pub struct SinesSampler {
-    lanes: Vec<Lane>,
-    count: u32,
+pub struct SinesSampler(Sampling);
+
+#[derive(Debug, Clone)]
+enum Sampling {
+    Table { table: Vec<[f64; 2]>, next: usize },
+    Phasors(Vec<Lane>, u32),
 }
 
 impl SinesSampler {
     /// `(value rad, rate rad/s)` at the current sample, then advance one step.
     #[inline]
     pub fn next_value_rate(&mut self) -> (f64, f64) {
-        let (mut v, mut r) = ([0.0; LANES], [0.0; LANES]);
-        for g in &mut self.lanes {
-            for l in 0..LANES {
-                let (zr, zi) = (g.re[l], g.im[l]);
-                v[l] += g.amp[l] * zi;
-                r[l] += g.amp_w[l] * zr;
-                g.re[l] = zr * g.rot_re[l] - zi * g.rot_im[l];
-                g.im[l] = zr * g.rot_im[l] + zi * g.rot_re[l];
+        match &mut self.0 {
+            Sampling::Table { table, next } => {
+                let [v, r] = table[*next];
+                *next = if *next + 1 == table.len() {
+                    0
+                } else {
+                    *next + 1
+                };
+                (v, r)
             }
-        }
-        self.count += 1;
-        if self.count.is_multiple_of(1024) {
-            for g in &mut self.lanes {
-                for l in 0..LANES {
-                    let m = g.re[l].hypot(g.im[l]);
-                    g.re[l] /= m;
-                    g.im[l] /= m;
+            Sampling::Phasors(lanes, count) => {
+                let (mut v, mut r) = ([0.0; LANES], [0.0; LANES]);
+                for g in lanes.iter_mut() {
+                    for l in 0..LANES {
+                        let (zr, zi) = (g.re[l], g.im[l]);
+                        v[l] += g.amp[l] * zi;
+                        r[l] += g.amp_w[l] * zr;
+                        g.re[l] = zr * g.rot_re[l] - zi * g.rot_im[l];
+                        g.im[l] = zr * g.rot_im[l] + zi * g.rot_re[l];
+                    }
                 }
+                *count += 1;
+                if count.is_multiple_of(1024) {
+                    for g in lanes.iter_mut() {
+                        for l in 0..LANES {
+                            let m = g.re[l].hypot(g.im[l]);
+                            g.re[l] /= m;
+                            g.im[l] /= m;
+                        }
+                    }
+                }
+                (v[0] + v[1], r[0] + r[1])
             }
         }
-        (v[0] + v[1], r[0] + r[1])
     }
 }
 
@@ -349,6 +424,30 @@ mod tests {
             let (v, r) = s.next_value_rate();
             assert!((v - f.value_deg(t).to_radians()).abs() < 1e-11);
             assert!((r - f.rate_deg_s(t).to_radians()).abs() < 1e-10);
+        }
+    }
+
+    #[test]
+    fn both_sampling_methods_match_direct_evaluation() {
+        // 100 Hz: T_m = 8192 samples, the period table; 1/0.007 s: no whole period, phasors;
+        // a start time t0 ≠ 0 and several periods
+        let f = SumOfSines::default_disturbance().with_random_phases(9, 2);
+        for (dt, table) in [(0.01, true), (0.007, false)] {
+            let t0 = 3.3;
+            let mut s = f.sampler(t0, dt);
+            assert_eq!(matches!(s.0, Sampling::Table { .. }), table);
+            for k in 0..30_000 {
+                let t = t0 + k as f64 * dt;
+                let (v, r) = s.next_value_rate();
+                assert!(
+                    (v - f.value_deg(t).to_radians()).abs() < 1e-11,
+                    "dt {dt} k {k}"
+                );
+                assert!(
+                    (r - f.rate_deg_s(t).to_radians()).abs() < 1e-10,
+                    "dt {dt} k {k}"
+                );
+            }
         }
     }
 
