@@ -3,15 +3,22 @@
 //!
 //! Per-element 3-vectors live in [`AeroWork`] as one array of `3 n₄` values (zero-padded to
 //! whole chunks of the mode-shape products), axis-major: component `a` of element `k` at
-//! `a·n₄ + k` (`n₄` the element count rounded up to a multiple of 4; padding lanes stay zero). A lifting strip is evaluated in three passes over the strips
-//! of a surface range, each a branch-free loop:
+//! `a·n₄ + k` (`n₄` the element count rounded up to a multiple of 4; padding lanes stay zero).
+//! A lifting strip is evaluated in three passes over the strips of a surface range:
 //!
 //! 1. [`LiftingTable::inputs`] — rotated section axes, `u_c`, `u_n`, `V_p`, `α`, `α_g`, `α_m`,
-//!    `q`, `α_c` (the `SectionInput` of [`super::indicial`]);
+//!    `q`, `α_c` (the `SectionInput` of [`super::indicial`]), four strips per block;
 //! 2. [`LiftingTable::rates`] — the indicial state derivatives, `α_E`, `c_n,nc`, `c_m,unsteady`
-//!    and the attached-flow lift `a_i α_E`, then the stall limiter (a scalar pass: the limiter
-//!    only bends the few strips above its knee);
-//! 3. [`LiftingTable::loads`] — `c_m`, `c_d`, force and moment about the quarter chord.
+//!    and the attached-flow lift `a_i α_E` (a strip's eight states are contiguous: with AVX2,
+//!    four strips' states are transposed into one vector per state), then the stall limiter;
+//! 3. [`LiftingTable::loads`] — `c_m`, `c_d`, force and moment about the quarter chord, four
+//!    strips per block.
+//!
+//! The bodies (fuselage segments and nacelles) are one more pass ([`BodyTable`]), and
+//! [`AeroWork::resultant`] sums the loads. Submodules: the pass-1/3 blocks (`kernel_blocks.rs`),
+//! the rate coefficients and portable rate loop (`kernel_rates.rs`), the bodies
+//! (`kernel_bodies.rs`) and the AVX2 forms of the rates and the resultant (`kernel_avx2.rs`,
+//! selected at run time, identical results bit for bit).
 //!
 //! The angle `α = atan2(−u_n, u_c)` uses [`atan2`], a branch-free form of the Cephes arctangent
 //! (error below 2 ulp against the C library's).
@@ -19,10 +26,10 @@
 //! The operations per strip and their order are those of the scalar formulas in
 //! [`super::strip`]; only `atan2` differs from the C library's, by rounding.
 
-use super::indicial::{idx, SectionIndicial, SectionInput, N_SECTION_STATES};
+use super::indicial::{SectionIndicial, SectionInput, N_SECTION_STATES};
 use super::model::N_CONTROLS;
 use super::stall::limit_section_lift;
-use super::strip::{control_increments, ControlEffect, V_MIN_M_S};
+use super::strip::{control_increments, ControlEffect};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::ops::Range;
 
@@ -79,48 +86,6 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     a.copysign(y)
 }
 
-/// The indicial coefficients of one strip ([`SectionIndicial`]) along its eight states
-/// ([`idx`] order), so that the state equations of [`super::indicial`] read
-/// `ẋ = (λ V) ⊙ (A ⊙ u − x)` with `u = (α_c, α_c, α_g, α_g, α_m, q, q, q)`.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct RateRow {
-    /// `λ/V` per state (1/m): `lam_per_v`, `glam_per_v`, `inv_tau_{a,q,mq}_per_v`, `lam5_per_v`.
-    pub lam_per_v: [f64; N_SECTION_STATES],
-    /// Gain `A` per state: `A₁, A₂, G₁, G₂`, then 1 for the non-circulatory and pitch lags.
-    pub gain: [f64; N_SECTION_STATES],
-    /// `1 − A₁ − A₂`: the direct part of `α_E`.
-    pub c_alpha: f64,
-    /// `1 − G₁ − G₂`: the direct part of the gust's `α_Eg`.
-    pub c_gust: f64,
-    /// `1/M` (0 without the non-circulatory terms).
-    pub inv_mach: f64,
-    /// `π/(8β)`.
-    pub cmq_circ: f64,
-}
-
-impl RateRow {
-    /// The row of a strip's coefficients.
-    pub fn new(s: &SectionIndicial) -> Self {
-        Self {
-            lam_per_v: [
-                s.lam_per_v[0],
-                s.lam_per_v[1],
-                s.glam_per_v[0],
-                s.glam_per_v[1],
-                s.inv_tau_a_per_v,
-                s.inv_tau_q_per_v,
-                s.inv_tau_mq_per_v,
-                s.lam5_per_v,
-            ],
-            gain: [s.a[0], s.a[1], s.ga[0], s.ga[1], 1.0, 1.0, 1.0, 1.0],
-            c_alpha: 1.0 - s.a[0] - s.a[1],
-            c_gust: 1.0 - s.ga[0] - s.ga[1],
-            inv_mach: s.inv_mach,
-            cmq_circ: s.cmq_circ,
-        }
-    }
-}
-
 /// `true` if the processor runs the AVX2 forms of [`avx2`].
 #[inline(always)]
 fn avx2_available() -> bool {
@@ -155,53 +120,21 @@ fn resultant_portable(
     acc
 }
 
-/// Inputs and outputs of the indicial-rate loop for a range of strips (equal lengths): airspeed
-/// `V_p`, `α_c`, `α_g`, `α_m`, `q` and the lift slope in; `c_n,nc`, `c_m,unsteady` and the
-/// attached-flow `c_l` out.
-pub(crate) struct RateIo<'a> {
-    pub vp: &'a [f64],
-    pub alpha_c: &'a [f64],
-    pub alpha_g: &'a [f64],
-    pub alpha_m: &'a [f64],
-    pub q: &'a [f64],
-    pub slope: &'a [f64],
-    pub cn_nc: &'a mut [f64],
-    pub cm_unsteady: &'a mut [f64],
-    pub cl: &'a mut [f64],
-}
-
-/// The portable per-strip indicial rates (see [`LiftingTable::rates`]).
-fn rates_portable(xs: &[f64], ds: &mut [f64], rows: &[RateRow], io: RateIo<'_>) {
-    use idx::*;
-    const NS: usize = N_SECTION_STATES;
-    let states = xs
-        .as_chunks::<NS>()
-        .0
-        .iter()
-        .zip(ds.as_chunks_mut::<NS>().0);
-    let n = io.cl.len();
-    for (j, ((xl, dl), row)) in states.zip(rows).enumerate().take(n) {
-        let (v, ac, ag) = (io.vp[j], io.alpha_c[j], io.alpha_g[j]);
-        let input = [ac, ac, ag, ag, io.alpha_m[j], io.q[j], io.q[j], io.q[j]];
-        // e = A ⊙ input − x, ẋ = (λ V) ⊙ e (the lags with unit gain give e = input − x).
-        let mut e = [0.0; NS];
-        for i in 0..NS {
-            e[i] = row.gain[i] * input[i] - xl[i];
-        }
-        for i in 0..NS {
-            dl[i] = row.lam_per_v[i] * v * e[i];
-        }
-        let alpha_e = row.c_alpha * ac + xl[Z1] + xl[Z2] + row.c_gust * ag + xl[G1] + xl[G2];
-        let im = row.inv_mach;
-        io.cn_nc[j] = im * (4.0 * e[XA] + e[XQ]);
-        io.cm_unsteady[j] = -im * (e[XA] + 7.0 / 12.0 * e[XMQ]) - row.cmq_circ * xl[XCQ];
-        io.cl[j] = io.slope[j] * alpha_e;
-    }
-}
-
 #[cfg(target_arch = "x86_64")]
 #[path = "kernel_avx2.rs"]
 mod avx2;
+#[path = "kernel_blocks.rs"]
+mod blocks;
+#[path = "kernel_bodies.rs"]
+mod bodies;
+#[path = "kernel_rates.rs"]
+mod rates;
+
+use blocks::{axis3, each3, inputs_block, loads_block, InputOut, InputSrc, LoadSrc};
+pub use bodies::BodyTable;
+use rates::rates_portable;
+pub use rates::{RateCols, RateRow};
+pub(crate) use rates::{RateColsRef, RateIo};
 
 /// Constants of every lifting strip, one array entry per strip (element order). Strip `k` owns
 /// the aero states `8k .. 8k + 8` (the lifting strips lead the element and state lists).
@@ -240,6 +173,8 @@ pub struct LiftingTable {
     pub indicial: Vec<SectionIndicial>,
     /// The same per state ([`RateRow`]).
     pub rate_rows: Vec<RateRow>,
+    /// The same as columns (one array per coefficient, strip order) for the 4-strip blocks.
+    pub rate_cols: RateCols,
     /// Control effects of each strip.
     pub controls: Vec<Vec<ControlEffect>>,
     /// Wing side whose lift the strip adds to for the downwash (0 right, 1 left, 2 none).
@@ -292,7 +227,7 @@ pub struct AeroWork {
     pub downwash_rad: Vec<f64>,
     /// Circulatory lift coefficient of each lifting strip (stall-limited).
     pub cl: Vec<f64>,
-    /// `|v − gust|` of each element, at least [`V_MIN_M_S`] (m/s).
+    /// `|v − gust|` of each element, at least [`super::strip::V_MIN_M_S`] (m/s).
     pub airspeed: Vec<f64>,
     // Lifting-strip intermediates.
     axes: [Vec<f64>; 9],
@@ -443,7 +378,9 @@ impl LiftingTable {
             v.push(x);
         }
         self.indicial.push(r.indicial);
-        self.rate_rows.push(RateRow::new(&r.indicial));
+        let row = RateRow::new(&r.indicial);
+        self.rate_rows.push(row);
+        self.rate_cols.push(&row);
         self.controls.push(r.controls.to_vec());
         self.wing_side.push(r.wing_side.map_or(2, |j| j.min(1)));
         self.downwash_line
@@ -471,95 +408,44 @@ impl LiftingTable {
     /// kinematics in `w` and the downwash `w.downwash_rad`. Needs [`Self::update_controls`].
     #[inline(always)]
     pub fn inputs(&self, range: Range<usize>, w: &mut AeroWork) {
-        let mut k = range.start;
-        while k + LANES <= range.end {
-            self.inputs_block::<LANES>(k, w);
-            k += LANES;
+        let (s, e, n4) = (range.start, range.end, w.n4);
+        // Every array sliced to the range (equal lengths: the block loads need no checks).
+        let src = InputSrc {
+            th: axis3(&w.rot, n4, s, e),
+            vel: axis3(&w.vel, n4, s, e),
+            g: axis3(&w.gust, n4, s, e),
+            om: axis3(&w.omega, n4, s, e),
+            cd: each3(&self.chord_dir, s, e),
+            nd: each3(&self.normal, s, e),
+            ed: each3(&self.pitch_axis, s, e),
+            chord: &self.chord_m[s..e],
+            twist: &self.twist_rad[s..e],
+            alpha0: &self.alpha0_rad[s..e],
+            d_alpha: &w.d_alpha[s..e],
+            eps: &w.downwash_rad[s..e],
+        };
+        let mut out = InputOut {
+            o: [
+                &mut w.alpha_c[s..e],
+                &mut w.alpha_g[s..e],
+                &mut w.alpha_m[s..e],
+                &mut w.q[s..e],
+                &mut w.uc[s..e],
+                &mut w.un[s..e],
+                &mut w.vp[s..e],
+                &mut w.airspeed[s..e],
+            ],
+            axes: w.axes.each_mut().map(|a| &mut a[s..e]),
+        };
+        let n = e - s;
+        let mut j = 0;
+        while j + LANES <= n {
+            inputs_block::<LANES>(j, &src, &mut out);
+            j += LANES;
         }
-        while k < range.end {
-            self.inputs_block::<1>(k, w);
-            k += 1;
-        }
-    }
-
-    /// [`Self::inputs`] for the `W` strips from `k0`, lane by lane on local arrays (vectorises
-    /// across the lanes).
-    #[inline(always)]
-    fn inputs_block<const W: usize>(&self, k0: usize, w: &mut AeroWork) {
-        let n4 = w.n4;
-        let ld = |v: &[f64], o: usize| -> [f64; W] { v[o..o + W].try_into().expect("W") };
-        let ld3 = |v: &[f64]| -> [[f64; W]; 3] { std::array::from_fn(|a| ld(v, a * n4 + k0)) };
-        let ldv = |v: &[Vec<f64>; 3]| -> [[f64; W]; 3] { std::array::from_fn(|a| ld(&v[a], k0)) };
-        let (th, vel, g, om) = (ld3(&w.rot), ld3(&w.vel), ld3(&w.gust), ld3(&w.omega));
-        let (cd, nd, ed) = (
-            ldv(&self.chord_dir),
-            ldv(&self.normal),
-            ldv(&self.pitch_axis),
-        );
-        let (chord, twist, alpha0) = (
-            ld(&self.chord_m, k0),
-            ld(&self.twist_rad, k0),
-            ld(&self.alpha0_rad, k0),
-        );
-        let (d_alpha, eps) = (ld(&w.d_alpha, k0), ld(&w.downwash_rad, k0));
-        let mut o = [[0.0; W]; 8];
-        let mut axes = [[0.0; W]; 9];
-        for l in 0..W {
-            let t = [th[0][l], th[1][l], th[2][l]];
-            let small = |d: &[[f64; W]; 3]| {
-                let a = [d[0][l], d[1][l], d[2][l]];
-                [
-                    a[0] + (t[1] * a[2] - t[2] * a[1]),
-                    a[1] + (t[2] * a[0] - t[0] * a[2]),
-                    a[2] + (t[0] * a[1] - t[1] * a[0]),
-                ]
-            };
-            let c = small(&cd);
-            let n = small(&nd);
-            let ep = small(&ed);
-            let gl = [g[0][l], g[1][l], g[2][l]];
-            let u = [vel[0][l] - gl[0], vel[1][l] - gl[1], vel[2][l] - gl[2]];
-            let uc = u[0] * c[0] + u[1] * c[1] + u[2] * c[2];
-            let un = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
-            let vp = (uc * uc + un * un).sqrt().max(V_MIN_M_S);
-            let speed = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
-                .sqrt()
-                .max(V_MIN_M_S);
-            let alpha = atan2(-un, uc);
-            let alpha_g = (gl[0] * n[0] + gl[1] * n[1] + gl[2] * n[2]) / uc.abs().max(V_MIN_M_S);
-            let alpha_m = alpha - alpha_g;
-            let q = (om[0][l] * ep[0] + om[1][l] * ep[1] + om[2][l] * ep[2]) * chord[l] / vp;
-            let alpha_c = alpha_m + 0.5 * q + twist[l] + d_alpha[l] - alpha0[l] - eps[l];
-            for (oj, v) in o
-                .iter_mut()
-                .zip([alpha_c, alpha_g, alpha_m, q, uc, un, vp, speed])
-            {
-                oj[l] = v;
-            }
-            for a in 0..3 {
-                axes[a][l] = c[a];
-                axes[3 + a][l] = n[a];
-                axes[6 + a][l] = ep[a];
-            }
-        }
-        let r = k0..k0 + W;
-        for (dst, src) in [
-            &mut w.alpha_c,
-            &mut w.alpha_g,
-            &mut w.alpha_m,
-            &mut w.q,
-            &mut w.uc,
-            &mut w.un,
-            &mut w.vp,
-            &mut w.airspeed,
-        ]
-        .into_iter()
-        .zip(&o)
-        {
-            dst[r.clone()].copy_from_slice(src);
-        }
-        for (dst, src) in w.axes.iter_mut().zip(&axes) {
-            dst[r.clone()].copy_from_slice(src);
+        while j < n {
+            inputs_block::<1>(j, &src, &mut out);
+            j += 1;
         }
     }
 
@@ -572,7 +458,7 @@ impl LiftingTable {
         let r = range.clone();
         let xs = &x[r.start * NS..r.end * NS];
         let ds = &mut dx[r.start * NS..r.end * NS];
-        let rows = &self.rate_rows[r.clone()];
+        let rows = (&self.rate_rows[r.clone()], self.rate_cols.slice(r.clone()));
         let io = RateIo {
             vp: &w.vp[r.clone()],
             alpha_c: &w.alpha_c[r.clone()],
@@ -589,10 +475,10 @@ impl LiftingTable {
             // SAFETY: the processor supports AVX2 (checked just above).
             unsafe { avx2::rates(xs, ds, rows, io) };
         } else {
-            rates_portable(xs, ds, rows, io);
+            rates_portable(xs, ds, rows.0, io);
         }
         #[cfg(not(target_arch = "x86_64"))]
-        rates_portable(xs, ds, rows, io);
+        rates_portable(xs, ds, rows.0, io);
         for (c, &m) in w.cl[r].iter_mut().zip(&self.cl_max[range]) {
             *c = limit_section_lift(*c, m);
         }
@@ -620,166 +506,49 @@ impl LiftingTable {
     /// `w.moment` at air density `rho` (kg/m³).
     #[inline(always)]
     pub fn loads(&self, range: Range<usize>, rho: f64, w: &mut AeroWork) {
-        let mut k = range.start;
-        while k + LANES <= range.end {
-            self.loads_block::<LANES>(k, rho, w);
-            k += LANES;
-        }
-        while k < range.end {
-            self.loads_block::<1>(k, rho, w);
-            k += 1;
-        }
-    }
-
-    /// [`Self::loads`] for the `W` strips from `k0`.
-    #[inline(always)]
-    fn loads_block<const W: usize>(&self, k0: usize, rho: f64, w: &mut AeroWork) {
-        let n4 = w.n4;
-        let ld = |v: &[f64], o: usize| -> [f64; W] { v[o..o + W].try_into().expect("W") };
-        let ld3 = |v: &[f64]| -> [[f64; W]; 3] { std::array::from_fn(|a| ld(v, a * n4 + k0)) };
-        let (vel, gust) = (ld3(&w.vel), ld3(&w.gust));
-        let axes: [[f64; W]; 9] = std::array::from_fn(|j| ld(&w.axes[j], k0));
-        let (cls, cm_u, cn_nc) = (ld(&w.cl, k0), ld(&w.cm_unsteady, k0), ld(&w.cn_nc, k0));
-        let (d_cm, d_cd) = (ld(&w.d_cm, k0), ld(&w.d_cd, k0));
-        let (vps, ucs, uns) = (ld(&w.vp, k0), ld(&w.uc, k0), ld(&w.un, k0));
-        let airspeed = ld(&w.airspeed, k0);
-        let (cm0, cd0, k_ind) = (
-            ld(&self.cm0, k0),
-            ld(&self.cd0, k0),
-            ld(&self.k_induced, k0),
-        );
-        let (cm_arm, q_ratio) = (ld(&self.cm_arm, k0), ld(&self.q_ratio, k0));
-        let (area, chord) = (ld(&self.area_m2, k0), ld(&self.chord_m, k0));
-        let mut force = [[0.0; W]; 3];
-        let mut moment = [[0.0; W]; 3];
-        for l in 0..W {
-            let cl = cls[l];
-            let cm = cm0[l] + d_cm[l] + cl * cm_arm[l] + cm_u[l];
-            let cd = cd0[l] + k_ind[l] * cl * cl + d_cd[l];
-            let vp = vps[l];
-            let qp = 0.5 * rho * vp * vp * q_ratio[l];
-            let qs = qp * area[l];
-            let iv = 1.0 / vp;
-            let iu = 1.0 / airspeed[l];
-            let (uc, un, cn) = (ucs[l], uns[l], cn_nc[l]);
-            let m = qs * chord[l] * cm;
-            for a in 0..3 {
-                let (c, n, ep) = (axes[a][l], axes[3 + a][l], axes[6 + a][l]);
-                let ua = vel[a][l] - gust[a][l];
-                let lift_dir = (uc * n - un * c) * iv;
-                force[a][l] = qs * (cl * lift_dir + cn * n - cd * (ua * iu));
-                moment[a][l] = m * ep;
-            }
-        }
-        for a in 0..3 {
-            let o = a * n4 + k0;
-            w.force[o..o + W].copy_from_slice(&force[a]);
-            w.moment[o..o + W].copy_from_slice(&moment[a]);
-        }
-    }
-}
-
-/// Constants of the quasi-steady bodies — fuselage segments and nacelles, the elements
-/// `first..` after the lifting strips — for one vectorised pass. Both load laws of
-/// [`super::bodies`] have the form
-///
-/// ```text
-/// F = [(−ρ u_a ΔS − ½ρ X |U_c|) − ½ρ L |U|] U_c − ½ρ D |U| U
-/// ```
-///
-/// (`u_a = U·x′`, `U_c = U − u_a x′`, `x′` the elastically rotated axis, `|U|` at least
-/// [`V_MIN_M_S`]) with `(ΔS, X, L, D)` = (area growth, crossflow area, 0, drag area) for a
-/// fuselage segment and (0, 0, `C_Lα D c`, drag area) for a nacelle; the zero terms add exact
-/// zeros, so the results are bit for bit those of `eval_body` and `eval_nacelle`. No moment
-/// about the element's reference point.
-#[derive(Debug, Clone, Default)]
-pub struct BodyTable {
-    /// Index of the first body element.
-    pub first: usize,
-    /// Unrotated axis `x` of each body (body axes), per axis.
-    pub axis: [Vec<f64>; 3],
-    /// `ΔS` (m²), `X` (m²), `L` (m²/rad), `D` (m²) of each body.
-    pub delta_area_m2: Vec<f64>,
-    /// See `delta_area_m2`.
-    pub crossflow_area_m2: Vec<f64>,
-    /// See `delta_area_m2`.
-    pub lift_area_m2: Vec<f64>,
-    /// See `delta_area_m2`.
-    pub drag_area_m2: Vec<f64>,
-}
-
-impl BodyTable {
-    /// Append a body with axis `axis` and coefficients `[ΔS, X, L, D]`.
-    pub fn push(&mut self, axis: [f64; 3], c: [f64; 4]) {
-        for (a, v) in self.axis.iter_mut().zip(axis) {
-            a.push(v);
-        }
-        self.delta_area_m2.push(c[0]);
-        self.crossflow_area_m2.push(c[1]);
-        self.lift_area_m2.push(c[2]);
-        self.drag_area_m2.push(c[3]);
-    }
-
-    /// Forces (and zero moments) of all bodies into `w.force`, `w.moment` at density `rho`.
-    #[inline(always)]
-    pub fn loads(&self, rho: f64, w: &mut AeroWork) {
-        let n = self.drag_area_m2.len();
+        let (s, e, n4) = (range.start, range.end, w.n4);
+        let src = LoadSrc {
+            vel: axis3(&w.vel, n4, s, e),
+            gust: axis3(&w.gust, n4, s, e),
+            axes: w.axes.each_ref().map(|a| &a[s..e]),
+            cl: &w.cl[s..e],
+            cm_u: &w.cm_unsteady[s..e],
+            cn_nc: &w.cn_nc[s..e],
+            d_cm: &w.d_cm[s..e],
+            d_cd: &w.d_cd[s..e],
+            vp: &w.vp[s..e],
+            uc: &w.uc[s..e],
+            un: &w.un[s..e],
+            airspeed: &w.airspeed[s..e],
+            cm0: &self.cm0[s..e],
+            cd0: &self.cd0[s..e],
+            k_ind: &self.k_induced[s..e],
+            cm_arm: &self.cm_arm[s..e],
+            q_ratio: &self.q_ratio[s..e],
+            area: &self.area_m2[s..e],
+            chord: &self.chord_m[s..e],
+        };
+        let (f0, rest) = w.force.split_at_mut(n4);
+        let (f1, f2) = rest.split_at_mut(n4);
+        let (m0, rest) = w.moment.split_at_mut(n4);
+        let (m1, m2) = rest.split_at_mut(n4);
+        let mut out = [
+            &mut f0[s..e],
+            &mut f1[s..e],
+            &mut f2[s..e],
+            &mut m0[s..e],
+            &mut m1[s..e],
+            &mut m2[s..e],
+        ];
+        let n = e - s;
         let mut j = 0;
         while j + LANES <= n {
-            self.loads_block::<LANES>(j, rho, w);
+            loads_block::<LANES>(j, rho, &src, &mut out);
             j += LANES;
         }
         while j < n {
-            self.loads_block::<1>(j, rho, w);
+            loads_block::<1>(j, rho, &src, &mut out);
             j += 1;
-        }
-    }
-
-    /// [`Self::loads`] for the `W` bodies from `j0`.
-    #[inline(always)]
-    fn loads_block<const W: usize>(&self, j0: usize, rho: f64, w: &mut AeroWork) {
-        let (n4, k0) = (w.n4, self.first + j0);
-        let ld = |v: &[f64], o: usize| -> [f64; W] { v[o..o + W].try_into().expect("W") };
-        let ld3 = |v: &[f64]| -> [[f64; W]; 3] { std::array::from_fn(|a| ld(v, a * n4 + k0)) };
-        let (vel, g, th) = (ld3(&w.vel), ld3(&w.gust), ld3(&w.rot));
-        let ax: [[f64; W]; 3] = std::array::from_fn(|a| ld(&self.axis[a], j0));
-        let (ds, xc) = (ld(&self.delta_area_m2, j0), ld(&self.crossflow_area_m2, j0));
-        let (la, da) = (ld(&self.lift_area_m2, j0), ld(&self.drag_area_m2, j0));
-        let mut force = [[0.0; W]; 3];
-        for l in 0..W {
-            let (a, t) = (
-                [ax[0][l], ax[1][l], ax[2][l]],
-                [th[0][l], th[1][l], th[2][l]],
-            );
-            let x = [
-                a[0] + (t[1] * a[2] - t[2] * a[1]),
-                a[1] + (t[2] * a[0] - t[0] * a[2]),
-                a[2] + (t[0] * a[1] - t[1] * a[0]),
-            ];
-            let u = [
-                vel[0][l] - g[0][l],
-                vel[1][l] - g[1][l],
-                vel[2][l] - g[2][l],
-            ];
-            let ua = u[0] * x[0] + u[1] * x[1] + u[2] * x[2];
-            let uc = [u[0] - ua * x[0], u[1] - ua * x[1], u[2] - ua * x[2]];
-            let vm = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
-                .sqrt()
-                .max(V_MIN_M_S);
-            let ucm = (uc[0] * uc[0] + uc[1] * uc[1] + uc[2] * uc[2]).sqrt();
-            let pot = -rho * ua * ds[l];
-            let visc = -0.5 * rho * xc[l] * ucm;
-            let lift = -0.5 * rho * vm * la[l];
-            let drag = -0.5 * rho * vm * da[l];
-            let coef = (pot + visc) + lift;
-            for i in 0..3 {
-                force[i][l] = coef * uc[i] + drag * u[i];
-            }
-        }
-        for (a, f) in force.iter().enumerate() {
-            let o = a * n4 + k0;
-            w.force[o..o + W].copy_from_slice(f);
-            w.moment[o..o + W].fill(0.0);
         }
     }
 }
@@ -808,15 +577,21 @@ mod tests {
             return;
         }
         let n = 7;
-        let ind = SectionIndicial::new(
-            2.5,
-            0.6,
-            &super::super::indicial::LEISHMAN_NGUYEN,
-            &super::super::indicial::KUSSNER,
-            0.5,
-            true,
-        );
-        let rows = vec![RateRow::new(&ind); n];
+        // Strips of different chords: different coefficients per strip.
+        let rows: Vec<RateRow> = (0..n)
+            .map(|k| {
+                RateRow::new(&SectionIndicial::new(
+                    2.5 + k as f64,
+                    0.6,
+                    &super::super::indicial::LEISHMAN_NGUYEN,
+                    &super::super::indicial::KUSSNER,
+                    0.5,
+                    true,
+                ))
+            })
+            .collect();
+        let mut cols = RateCols::default();
+        rows.iter().for_each(|r| cols.push(r));
         let xs = noise(8 * n, 1);
         let inp: Vec<Vec<f64>> = (0..6).map(|i| noise(n, 10 + i)).collect();
         let run = |avx: bool| {
@@ -837,7 +612,7 @@ mod tests {
                 // SAFETY: AVX2 is available (checked at the top of the test).
                 #[cfg(target_arch = "x86_64")]
                 unsafe {
-                    avx2::rates(&xs, &mut ds, &rows, io)
+                    avx2::rates(&xs, &mut ds, (&rows, cols.slice(0..n)), io)
                 };
             } else {
                 rates_portable(&xs, &mut ds, &rows, io);
