@@ -435,7 +435,21 @@ impl LiftingTable {
                 &mut w.vp[s..e],
                 &mut w.airspeed[s..e],
             ],
-            axes: w.axes.each_mut().map(|a| &mut a[s..e]),
+            axes: {
+                let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = &mut w.axes;
+                let r = s..e;
+                [
+                    &mut a0[r.clone()],
+                    &mut a1[r.clone()],
+                    &mut a2[r.clone()],
+                    &mut a3[r.clone()],
+                    &mut a4[r.clone()],
+                    &mut a5[r.clone()],
+                    &mut a6[r.clone()],
+                    &mut a7[r.clone()],
+                    &mut a8[r],
+                ]
+            },
         };
         let n = e - s;
         let mut j = 0;
@@ -510,7 +524,7 @@ impl LiftingTable {
         let src = LoadSrc {
             vel: axis3(&w.vel, n4, s, e),
             gust: axis3(&w.gust, n4, s, e),
-            axes: w.axes.each_ref().map(|a| &a[s..e]),
+            axes: std::array::from_fn(|j| &w.axes[j][s..e]),
             cl: &w.cl[s..e],
             cm_u: &w.cm_unsteady[s..e],
             cn_nc: &w.cn_nc[s..e],

@@ -69,7 +69,8 @@ pub fn rates(xs: &[f64], ds: &mut [f64], rows: (&[RateRow], RateColsRef<'_>), io
     let n = io.cl.len();
     let nb = n / 4;
     // Every column and input sliced to `n` (one length: the block loads need no checks).
-    let (gain, lam) = (cols.gain.map(|v| &v[..n]), cols.lam_per_v.map(|v| &v[..n]));
+    let gain: [&[f64]; NS] = std::array::from_fn(|i| &cols.gain[i][..n]);
+    let lam: [&[f64]; NS] = std::array::from_fn(|i| &cols.lam_per_v[i][..n]);
     let (c_alpha, c_gust) = (&cols.c_alpha[..n], &cols.c_gust[..n]);
     let (inv_mach, cmq_circ) = (&cols.inv_mach[..n], &cols.cmq_circ[..n]);
     let (vp, alpha_c, alpha_g) = (&io.vp[..n], &io.alpha_c[..n], &io.alpha_g[..n]);

@@ -14,7 +14,7 @@ pub(super) fn axis3(v: &[f64], n4: usize, s: usize, e: usize) -> [&[f64]; 3] {
 /// `s..e` of each of three arrays.
 #[inline(always)]
 pub(super) fn each3(v: &[Vec<f64>; 3], s: usize, e: usize) -> [&[f64]; 3] {
-    v.each_ref().map(|a| &a[s..e])
+    std::array::from_fn(|a| &v[a][s..e])
 }
 
 /// `v[j..j + W]` as an array.

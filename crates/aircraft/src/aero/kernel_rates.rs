@@ -132,10 +132,11 @@ impl RateCols {
     }
 
     /// The columns of strips `r`.
+    #[inline(always)]
     pub(super) fn slice(&self, r: Range<usize>) -> RateColsRef<'_> {
         RateColsRef {
-            lam_per_v: self.lam_per_v.each_ref().map(|v| &v[r.clone()]),
-            gain: self.gain.each_ref().map(|v| &v[r.clone()]),
+            lam_per_v: std::array::from_fn(|i| &self.lam_per_v[i][r.clone()]),
+            gain: std::array::from_fn(|i| &self.gain[i][r.clone()]),
             c_alpha: &self.c_alpha[r.clone()],
             c_gust: &self.c_gust[r.clone()],
             inv_mach: &self.inv_mach[r.clone()],
