@@ -60,7 +60,8 @@ fn trim_writes_trim_json_at_the_table1_point() {
         j["CL"]
     );
     assert!(j["tip_deflection_m"]["right"].as_f64().unwrap() > 0.0);
-    assert_eq!(j["mass_kg"].as_f64().unwrap(), 290000.0);
+    // The structure itself is 290 t to 1e-6 (no ballast is added for a mass that close).
+    assert!((j["mass_kg"].as_f64().unwrap() / 290000.0 - 1.0).abs() < 1e-6);
 }
 
 #[test]

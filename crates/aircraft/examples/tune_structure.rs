@@ -42,7 +42,7 @@
 
 use aircraft::structure::config::StructureConfig;
 use aircraft::structure::fe::{element_dofs, element_frame, local_stiffness, transformation};
-use aircraft::structure::{ModalModel, Symmetry};
+use aircraft::structure::{Component, ModalModel, Symmetry};
 use optim::{differential_evolution, DeConfig, NelderMeadConfig, Problem};
 use std::fmt::Write as _;
 use std::sync::Mutex;
@@ -84,7 +84,7 @@ const TABLE2_COMPONENTS: [&[&str]; 12] = [
     &["wing"],
 ];
 
-const NAMES: [&str; 18] = [
+const NAMES: [&str; 22] = [
     "wing_mass",
     "fus_mass",
     "wing_ei",
@@ -103,6 +103,10 @@ const NAMES: [&str; 18] = [
     "fuel_dx",
     "wing_ip",
     "fus_taper",
+    "pylon_in_ei_vert",
+    "pylon_in_ei_lat",
+    "pylon_out_ei_vert",
+    "pylon_out_ei_lat",
 ];
 
 /// Search bounds. They keep every number within what a 747-class airframe can have:
@@ -123,24 +127,28 @@ const NAMES: [&str; 18] = [
 fn bounds() -> Vec<(f64, f64)> {
     let ln = |a: f64, b: f64| (a.ln(), b.ln());
     vec![
-        ln(0.6, 1.6),  // wing_mass scale (of 1500 kg/m at the root)
-        ln(0.5, 1.5),  // fus_mass scale (of 1000 kg/m)
-        ln(0.05, 3.0), // wing_ei scale (of 4e10 N m2 at the root)
-        (2.0, 4.5),    // wing_ei_taper exponent
-        ln(4.0, 15.0), // wing EI_chord / EI_flap
-        ln(0.8, 2.0),  // wing GJ / EI_flap at the root
-        (2.0, 4.5),    // wing_gj_taper
-        ln(0.1, 5.0),  // fus_eiv (of 6.5e10)
-        ln(0.7, 1.5),  // fuselage EI_lateral / EI_vertical
-        ln(0.3, 1.0),  // fuselage GJ / EI_vertical
-        ln(0.05, 5.0), // htp_ei (of 3e9)
-        ln(0.3, 3.0),  // HTP GJ/EI relative to the base 2e9/3e9
-        ln(0.05, 5.0), // fin_ei (of 5e9)
-        ln(0.3, 3.0),  // fin GJ/EI relative to the base 3e9/5e9
-        (0.3, 1.3),    // payload spread about the CG
-        (-1.0, 1.0),   // fuel chordwise offset from the elastic axis (m, + forward)
-        ln(0.5, 2.0),  // wing torsional inertia scale (radius of gyration 0.27 c at 1)
-        (-1.0, 1.0),   // fuselage stiffness taper toward the ends (exponent 1.5 .. 0.5)
+        ln(0.6, 1.6),   // wing_mass scale (of 1500 kg/m at the root)
+        ln(0.5, 1.5),   // fus_mass scale (of 1000 kg/m)
+        ln(0.05, 3.0),  // wing_ei scale (of 4e10 N m2 at the root)
+        (2.0, 4.5),     // wing_ei_taper exponent
+        ln(4.0, 15.0),  // wing EI_chord / EI_flap
+        ln(0.8, 2.0),   // wing GJ / EI_flap at the root
+        (2.0, 4.5),     // wing_gj_taper
+        ln(0.1, 5.0),   // fus_eiv (of 6.5e10)
+        ln(0.7, 1.5),   // fuselage EI_lateral / EI_vertical
+        ln(0.3, 1.0),   // fuselage GJ / EI_vertical
+        ln(0.05, 5.0),  // htp_ei (of 3e9)
+        ln(0.3, 3.0),   // HTP GJ/EI relative to the base 2e9/3e9
+        ln(0.05, 5.0),  // fin_ei (of 5e9)
+        ln(0.3, 3.0),   // fin GJ/EI relative to the base 3e9/5e9
+        (0.3, 1.3),     // payload spread about the CG
+        (-1.0, 1.0),    // fuel chordwise offset from the elastic axis (m, + forward)
+        ln(0.5, 2.0),   // wing torsional inertia scale (radius of gyration 0.27 c at 1)
+        (-1.0, 1.0),    // fuselage stiffness taper toward the ends (exponent 1.5 .. 0.5)
+        ln(0.01, 10.0), // inboard pylon vertical EI (of PYLON_EI)
+        ln(0.01, 10.0), // inboard pylon lateral EI
+        ln(0.01, 10.0), // outboard pylon vertical EI
+        ln(0.01, 10.0), // outboard pylon lateral EI
     ]
 }
 
@@ -177,6 +185,27 @@ struct Beam {
     ip: Vec<f64>,
 }
 
+/// Engine nodes (JT9D centres of mass, right side; the propulsion and nacelle positions).
+const ENGINES: [[f64; 3]; 2] = [[-25.0, 11.6, 2.0], [-31.5, 21.0, 1.5]];
+/// Engine + nacelle mass on the engine node (kg): the installed 5.5 t less the pylon's.
+const ENGINE_KG: f64 = 4900.0;
+/// Pylon element: mass per length (kg/m; 600 kg over its ~10.5 m), polar inertia, axial
+/// stiffness, GJ relative to the smaller bending stiffness, and the base bending stiffness
+/// (N·m²) that gives a 4.9 t engine on a 10.5 m cantilever a translational frequency near
+/// 2 Hz (`3 EI / L³ = m ω²`).
+const PYLON_KG_M: f64 = 57.0;
+const PYLON_IP_KGM2_M: f64 = 60.0;
+const PYLON_EA_N: f64 = 2.0e10;
+const PYLON_GJ_OVER_EI: f64 = 1.0;
+const PYLON_EI: f64 = 3.0e8;
+
+struct Pylon {
+    name: &'static str,
+    node: [f64; 3],
+    ei_vert: f64,
+    ei_lat: f64,
+}
+
 struct Mass {
     name: String,
     comp: &'static str,
@@ -211,8 +240,9 @@ fn generate(x: &[f64]) -> Option<String> {
         m: fm0.iter().map(|m| m * e(1)).collect(),
         ip: fm0.iter().map(|m| m * e(1) * 10.0).collect(),
     };
-    // Wing (right half): 10 nodes side of body → tip; EI ∝ (c/c_root)^p.
-    let ys = [3.25, 6.0, 9.0, 11.6, 14.5, 17.5, 21.0, 24.0, 27.0, 29.82];
+    // Wing (right half): 8 nodes side of body → tip, with nodes at the engine stations
+    // y = 11.6 and 21.0 m; EI ∝ (c/c_root)^p.
+    let ys = [3.25, 7.4, 11.6, 16.3, 21.0, 24.0, 27.0, 29.82];
     let cr = chord(3.25);
     let r: Vec<f64> = ys.iter().map(|&y| chord(y) / cr).collect();
     let wm: Vec<f64> = r.iter().map(|q| 1500.0 * e(0) * q.powf(1.5)).collect();
@@ -267,20 +297,36 @@ fn generate(x: &[f64]) -> Option<String> {
         ip: vec![3200.0, 1000.0, 125.0],
     };
 
+    // Pylons: one element from the wing node at the engine's station to the engine node; the
+    // engine's installed mass less the pylon's own on the engine node.
+    let pylons = [
+        Pylon {
+            name: "inboard pylon",
+            node: ENGINES[0],
+            ei_vert: PYLON_EI * e(18),
+            ei_lat: PYLON_EI * e(19),
+        },
+        Pylon {
+            name: "outboard pylon",
+            node: ENGINES[1],
+            ei_vert: PYLON_EI * e(20),
+            ei_lat: PYLON_EI * e(21),
+        },
+    ];
     let mut masses = vec![
         Mass {
-            name: "inboard engine (JT9D + nacelle + pylon)".into(),
-            comp: "wing",
-            pos: [-25.0, 11.6, 2.0],
-            m: 5500.0,
+            name: "inboard engine (JT9D + nacelle)".into(),
+            comp: "pylon",
+            pos: ENGINES[0],
+            m: ENGINE_KG,
             inertia: [4000.0, 11500.0, 11500.0],
             mirror: true,
         },
         Mass {
-            name: "outboard engine (JT9D + nacelle + pylon)".into(),
-            comp: "wing",
-            pos: [-31.5, 21.0, 1.5],
-            m: 5500.0,
+            name: "outboard engine (JT9D + nacelle)".into(),
+            comp: "pylon",
+            pos: ENGINES[1],
+            m: ENGINE_KG,
             inertia: [4000.0, 11500.0, 11500.0],
             mirror: true,
         },
@@ -334,7 +380,7 @@ fn generate(x: &[f64]) -> Option<String> {
         ("htp", &htp),
         ("fin", &fin),
     ];
-    let cfg_without_payload = render(&beams, &masses);
+    let cfg_without_payload = render(&beams, &pylons, &masses);
     let s0 = parse(&cfg_without_payload)?;
     let m0 = ModalModel::mass_properties(&s0).ok()?;
     let (m0_mass, m0_cg) = (m0.mass_kg, m0.cg_m);
@@ -361,11 +407,11 @@ fn generate(x: &[f64]) -> Option<String> {
             mirror: false,
         });
     }
-    body.push_str(&render(&beams, &masses));
+    body.push_str(&render(&beams, &pylons, &masses));
     Some(body)
 }
 
-fn render(beams: &[(&str, &Beam)], masses: &[Mass]) -> String {
+fn render(beams: &[(&str, &Beam)], pylons: &[Pylon], masses: &[Mass]) -> String {
     let mut s = String::new();
     for (name, b) in beams {
         let _ = writeln!(s, "\n[structure.{name}]");
@@ -381,6 +427,23 @@ fn render(beams: &[(&str, &Beam)], masses: &[Mass]) -> String {
         let _ = writeln!(s, "ea_n = {}", arr(&b.ea));
         let _ = writeln!(s, "mass_kg_m = {}", arr(&b.m));
         let _ = writeln!(s, "ip_kgm2_m = {}", arr(&b.ip));
+    }
+    for p in pylons {
+        let _ = writeln!(s, "\n[[structure.pylons]]");
+        let _ = writeln!(s, "name = \"{}\"", p.name);
+        let n = p.node;
+        let _ = writeln!(s, "engine_node_m = [{:.3}, {:.3}, {:.3}]", n[0], n[1], n[2]);
+        let _ = writeln!(s, "flap_axis = [0, 0, 1]");
+        let _ = writeln!(s, "ei_flap_nm2 = {:.5e}", p.ei_vert);
+        let _ = writeln!(s, "ei_chord_nm2 = {:.5e}", p.ei_lat);
+        let _ = writeln!(
+            s,
+            "gj_nm2 = {:.5e}",
+            PYLON_GJ_OVER_EI * p.ei_vert.min(p.ei_lat)
+        );
+        let _ = writeln!(s, "ea_n = {PYLON_EA_N:.5e}");
+        let _ = writeln!(s, "mass_kg_m = {PYLON_KG_M:.1}");
+        let _ = writeln!(s, "ip_kgm2_m = {PYLON_IP_KGM2_M:.1}");
     }
     for m in masses {
         let _ = writeln!(s, "\n[[structure.masses]]");
@@ -408,6 +471,13 @@ fn parse(body: &str) -> Option<StructureConfig> {
     let text = format!("[structure]\ndamping_ratio = 0.03\n{body}");
     let v: toml::Table = toml::from_str(&text).ok()?;
     v["structure"].clone().try_into().ok()
+}
+
+/// Whether a symmetry sequence is Table 2's (a pair with equal Table 2 frequency either way).
+fn sequence_ok(seq: &[Symmetry]) -> bool {
+    seq.iter()
+        .zip(&TABLE2)
+        .all(|(&got, row)| TABLE2.iter().any(|t| t.0 == row.0 && t.1 == got))
 }
 
 /// Cost of a structure (see the module docs); `None` if it cannot be analysed.
@@ -445,10 +515,23 @@ fn cost_of(s: &StructureConfig, verbose: bool) -> Option<f64> {
             .enumerate()
             .any(|(j, t)| j != i && t.0 == row.0 && t.1 == got);
         if got != row.1 && !tie {
-            c += 0.2;
+            c += 1.0;
         }
     }
-    // The first two modes are the wing's first bending pair (Table 2: wing, 6.9 rad/s).
+    // Margin: two neighbouring modes of different symmetry closer than 1 % whose swap would
+    // break Table 2's sequence cost up to 0.5 (the order must not hang on a near-degeneracy).
+    let seq: Vec<Symmetry> = m.labels.iter().map(|l| l.symmetry).collect();
+    for i in 0..11 {
+        let gap = m.omega_rad_s[i + 1] / m.omega_rad_s[i] - 1.0;
+        if seq[i] != seq[i + 1] && gap < 0.01 {
+            let mut swapped = seq.clone();
+            swapped.swap(i, i + 1);
+            if !sequence_ok(&swapped) {
+                c += 0.5 * (1.0 - gap / 0.01);
+            }
+        }
+    }
+    // The first two modes move the wing (Table 2: wing, 6.9 rad/s).
     for label in &m.labels[..2] {
         if label.components.first().map(String::as_str) != Some("wing") {
             c += 0.2;
@@ -464,7 +547,7 @@ fn cost_of(s: &StructureConfig, verbose: bool) -> Option<f64> {
     let ii = m.inertia_kgm2;
     let inert = [ii[0][0], ii[1][1], ii[2][2]];
     for k in 0..3 {
-        c += 0.3 * err(inert[k], INERTIA[k]);
+        c += err(inert[k], INERTIA[k]);
     }
     let ixz = -ii[0][2];
     if ixz > 0.0 {
@@ -522,7 +605,11 @@ fn strain_energy_shares(m: &ModalModel, k: usize) -> String {
                     en += 0.5 * ul[a] * kl[(a, b)] * ul[b];
                 }
             }
-            let key = format!("{} {name}", af.element_component[e].group());
+            let group = match af.element_component[e] {
+                Component::PylonLeft | Component::PylonRight => "pylon",
+                c => c.group(),
+            };
+            let key = format!("{group} {name}");
             match parts.iter_mut().find(|p| p.0 == key) {
                 Some(p) => p.1 += en,
                 None => parts.push((key, en)),
@@ -604,8 +691,29 @@ impl Problem for Tune {
             0.5,
             -0.4,
             0.3,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
         ];
-        vec![x0, x1]
+        // The best of a first pylon run (cost 0.25, all twelve within 5 % but a symmetric mode
+        // 0.8 % below an antisymmetric one at 16 rad/s, against Table 2's order).
+        let x3 = vec![
+            -0.5075, -0.2829, -2.0275, 2.0884, 2.4004, 0.5858, 2.0299, 0.5046, -0.3535, -0.7290,
+            -2.7107, -0.8414, -2.0876, -0.2324, 0.8485, 0.7665, 0.3167, 0.9504, 1.0437, -1.1938,
+            1.4485, 0.8306,
+        ];
+        let x4 = vec![
+            -0.3140, 0.0270, -1.7914, 2.2685, 2.5036, 0.6900, 2.0541, 0.0243, -0.0872, -0.3616,
+            -2.8154, 0.1999, -2.0729, -0.5440, 0.7935, 0.9600, 0.6409, -0.1036, 0.9519, -1.1769,
+            1.0454, 0.9326,
+        ];
+        let x2 = vec![
+            -0.4703, 0.0319, -1.9146, 2.4454, 2.2893, 0.6855, 2.2612, 0.0074, 0.3080, -0.1019,
+            -2.9115, -0.1094, -1.8419, -0.5764, 0.3000, -0.5917, -0.6019, 0.7086, 1.1589, -1.1877,
+            1.3163, 0.8324,
+        ];
+        vec![x0, x1, x2, x3, x4]
     }
 }
 

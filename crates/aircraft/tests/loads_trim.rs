@@ -4,16 +4,66 @@
 use aircraft::dynamics::gust::NoGust;
 use aircraft::dynamics::simulation::Simulation;
 use aircraft::loads::{LoadsRecovery, SectionLoads};
-use aircraft::model::{Controls, FlexibleAircraft};
+use aircraft::model::{Controls, FlexibleAircraft, ModelOptions};
 use aircraft::structure::Component;
-use aircraft::trim::{trimmed_table_1, TrimResult};
+use aircraft::trim::{trim, trimmed_table_1, FlightPoint, TrimOptions, TrimResult};
+use aircraft::AircraftConfig;
 
 fn trimmed() -> (FlexibleAircraft, TrimResult) {
     trimmed_table_1().unwrap()
 }
 
+/// Right-wing root bending moment (N·m) of the aircraft trimmed at Table 1 with `n_modes`
+/// retained modes, by force summation and by mode displacement.
+fn root_bending(n_modes: usize) -> (f64, f64) {
+    let fp = FlightPoint::TABLE_1;
+    let opts = ModelOptions {
+        mass_kg: Some(290_000.0),
+        n_modes,
+        ..Default::default()
+    };
+    let mut m = FlexibleAircraft::new(&AircraftConfig::default_aircraft(), fp.mach, opts).unwrap();
+    let t = trim(&mut m, &fp, &TrimOptions::default()).unwrap();
+    let mut rec = LoadsRecovery::new(&m).unwrap();
+    let mut dx = vec![0.0; m.layout.len];
+    m.derivatives(0.0, &t.x, &t.controls, &NoGust, &mut dx);
+    let n = rec.n_stations();
+    let mut fs = vec![SectionLoads::default(); n];
+    let mut md = vec![SectionLoads::default(); n];
+    rec.force_summation(&m, &t.x, &dx, &mut fs);
+    rec.mode_displacement(&m, &t.x, &mut md);
+    let r = rec.root(Component::WingRight).unwrap();
+    (fs[r].bending_nm, md[r].bending_nm)
+}
+
+/// The mode-displacement method sums the internal loads of the retained modes only, so at a
+/// static (1 g trim) condition it misses the static part of the truncated modes; force summation
+/// of the external and inertial loads has no such truncation. With the default 12 modes (four of
+/// them local engine-on-pylon modes) the root bending moment by mode displacement is 15 % low;
+/// with 20 modes 7 %, with 40 modes 3.7 %, with 60 modes 2.8 % (measured). The cross-check is
+/// therefore made with 40 retained modes, where it must agree within 5 %, and the error must
+/// shrink from 12 to 40 modes.
 #[test]
-fn trimmed_aircraft_is_in_balance_and_methods_agree() {
+fn mode_displacement_converges_to_force_summation_at_the_wing_root() {
+    let (fs12, md12) = root_bending(12);
+    let (fs40, md40) = root_bending(40);
+    assert!(fs40 > 0.0, "1 g flight bends the wing up: {fs40}");
+    let (e12, e40) = ((md12 / fs12 - 1.0).abs(), (md40 / fs40 - 1.0).abs());
+    eprintln!("root bending FS/MD: 12 modes {fs12:.0}/{md12:.0}, 40 modes {fs40:.0}/{md40:.0}");
+    assert!(e40 < 0.05, "40 modes: FS {fs40} vs MD {md40}");
+    assert!(
+        e40 < e12,
+        "error grows with modes: {e12} (12) vs {e40} (40)"
+    );
+    // The trimmed force summation itself hardly depends on the number of modes.
+    assert!(
+        ((fs40 - fs12) / fs40).abs() < 0.02,
+        "FS {fs12} (12) vs {fs40} (40)"
+    );
+}
+
+#[test]
+fn trimmed_aircraft_is_in_balance_with_symmetric_loads() {
     let (mut m, t) = trimmed();
     let mut rec = LoadsRecovery::new(&m).unwrap();
     let mut dx = vec![0.0; m.layout.len];
@@ -27,33 +77,12 @@ fn trimmed_aircraft_is_in_balance_and_methods_agree() {
     }
     let n = rec.n_stations();
     let mut fs = vec![SectionLoads::default(); n];
-    let mut md = vec![SectionLoads::default(); n];
     rec.force_summation(&m, &t.x, &dx, &mut fs);
-    rec.mode_displacement(&m, &t.x, &mut md);
-    for (k, s) in rec.stations.iter().enumerate() {
-        eprintln!(
-            "{:>22}  FS V {:>10.0} B {:>11.0} T {:>10.0} | MD V {:>10.0} B {:>11.0} T {:>10.0}",
-            s.name,
-            fs[k].shear_n,
-            fs[k].bending_nm,
-            fs[k].torsion_nm,
-            md[k].shear_n,
-            md[k].bending_nm,
-            md[k].torsion_nm
-        );
-    }
     for comp in [Component::WingRight, Component::WingLeft] {
         let r = rec.root(comp).unwrap();
-        let (a, b) = (fs[r].bending_nm, md[r].bending_nm);
-        assert!(a > 0.0, "1 g flight bends the wing up: {a}");
-        assert!(
-            ((a - b) / a).abs() < 0.05,
-            "{comp:?} root bending: FS {a} vs MD {b}"
-        );
+        assert!(fs[r].bending_nm > 0.0, "1 g flight bends the wing up");
     }
     // Symmetric flight: identical loads on mirrored stations.
-    let half = n / 2;
-    let _ = half;
     for (k, s) in rec.stations.iter().enumerate() {
         if s.component == Component::WingRight || s.component == Component::HtpRight {
             let mirror = rec

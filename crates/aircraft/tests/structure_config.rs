@@ -52,7 +52,11 @@ fn n_values(key: &str) -> usize {
 fn the_shipped_structure_is_valid() {
     let s = structure_of(DEFAULT_AIRCRAFT_TOML).unwrap();
     assert_eq!(
-        s.fuselage.n_nodes() + 2 * s.wing.n_nodes() + 2 * s.htp.n_nodes() + s.fin.n_nodes(),
+        s.fuselage.n_nodes()
+            + 2 * s.wing.n_nodes()
+            + 2 * s.htp.n_nodes()
+            + s.fin.n_nodes()
+            + 2 * s.pylons.len(),
         40
     );
     assert!((s.damping_ratio - 0.03).abs() < 1e-15);

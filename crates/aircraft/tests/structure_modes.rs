@@ -34,9 +34,6 @@ fn model() -> ModalModel {
 }
 
 #[test]
-#[ignore = "issue 6 open: the default structure is not yet tuned to Table 2 (its modes are about \
-            twice Table 2's; the best physically bounded tuning of examples/tune_structure.rs puts \
-            9 of 12 within 10 %, see data/aircraft/transport4.toml). Run with --ignored."]
 fn twelve_modes_match_table_2_sorted_and_paired() {
     let m = model();
     assert_eq!(m.n_modes(), 12);
@@ -69,7 +66,8 @@ fn twelve_modes_match_table_2_sorted_and_paired() {
             assert!((w / t - 1.0).abs() <= 0.10, "{sym:?}: {w:.3} vs {t}");
         }
     }
-    // The first two are the wing's first bending pair.
+    // The first two move the wing (Table 2: "wing"; here the inboard engines swaying laterally
+    // on their pylons, which are part of the wing).
     for i in 0..2 {
         assert_eq!(m.labels[i].components[0], "wing", "mode {}", i + 1);
     }
@@ -209,6 +207,21 @@ fn mass_properties_match_the_file() {
     for (b, mir) in [(&cfg.wing, true), (&cfg.htp, true), (&cfg.fin, false)] {
         beam(&b.nodes_m, &b.mass_kg_m, Some(nearest(b.nodes_m[0])), mir);
     }
+    // Each pylon hangs on the wing node nearest its engine node in the y–z plane.
+    for p in &cfg.pylons {
+        let e = p.engine_node_m;
+        let root = *cfg
+            .wing
+            .nodes_m
+            .iter()
+            .min_by(|a, b| {
+                let da = (a[1] - e[1]).powi(2) + (a[2] - e[2]).powi(2);
+                let db = (b[1] - e[1]).powi(2) + (b[2] - e[2]).powi(2);
+                da.total_cmp(&db)
+            })
+            .unwrap();
+        beam(&[root, e], &[p.mass_kg_m, p.mass_kg_m], None, true);
+    }
     for pm in &cfg.masses {
         let n = if pm.mirror { 2.0 } else { 1.0 };
         mass += n * pm.mass_kg;
@@ -254,9 +267,6 @@ fn mass_properties_match_the_file() {
 }
 
 #[test]
-#[ignore = "issue 6 open: the default structure's first-estimate masses total 319 t, not the \
-            paper's 290 t (the 290 t point of examples/tune_structure.rs is not shipped yet: it \
-            moves the loads cross-check of tests/loads_trim.rs to 6 %). Run with --ignored."]
 fn mass_properties_match_the_747_data() {
     let m = model();
     // 747-class totals: 290 t with the CG at 25 % MAC; NASA CR-2144 inertias within 10 %.
@@ -284,7 +294,21 @@ fn mass_properties_match_the_747_data() {
 #[test]
 fn shape_at_nodes_and_rigid_offsets() {
     let m = model();
+    // Engine nodes (tips of the pylon elements) are off the wing's beam axis: not checked here.
+    let af = m.airframe();
+    let engine_nodes: Vec<usize> = (0..af.fe.elements.len())
+        .filter(|&e| {
+            matches!(
+                af.element_component[e],
+                Component::PylonRight | Component::PylonLeft
+            )
+        })
+        .map(|e| af.fe.elements[e].j)
+        .collect();
     for (n, node) in m.nodes.iter().enumerate() {
+        if engine_nodes.contains(&n) {
+            continue;
+        }
         for k in [0, 5, 11] {
             let a = m.shape(k, n);
             let b = m.shape_at(k, node.component, node.pos_m).unwrap();
@@ -330,8 +354,15 @@ fn modal_section_loads_equal_the_sum_of_modal_inertia_forces_outboard() {
     // outboard of the cut, with their moments about the cut point (force summation).
     let m = model();
     let mm = m.mass_matrix();
+    // Engine nodes hang on the wing node at the root of their pylon element.
+    let af = m.airframe();
+    let pylons: Vec<(usize, usize)> = (0..af.fe.elements.len())
+        .filter(|&e| af.element_component[e] == Component::PylonRight)
+        .map(|e| (af.fe.elements[e].i, af.fe.elements[e].j))
+        .collect();
     let wing: Vec<usize> = (0..m.nodes.len())
         .filter(|&i| m.nodes[i].component == Component::WingRight)
+        .filter(|&i| pylons.iter().all(|&(_, j)| j != i))
         .collect();
     for k in [0, 1, 4, 7] {
         let phi: DVector<f64> = m.shapes().column(k).into_owned();
@@ -346,7 +377,11 @@ fn modal_section_loads_equal_the_sum_of_modal_inertia_forces_outboard() {
             );
             let mut force = Vector3::zeros();
             let mut moment = Vector3::zeros();
-            for &n in &wing[cut..] {
+            let engines = pylons
+                .iter()
+                .filter(|(i, _)| wing[cut..].contains(i))
+                .map(|&(_, j)| j);
+            for n in wing[cut..].iter().copied().chain(engines) {
                 let fn_ = Vector3::new(f[6 * n], f[6 * n + 1], f[6 * n + 2]);
                 let mn = Vector3::new(f[6 * n + 3], f[6 * n + 4], f[6 * n + 5]);
                 force += fn_;

@@ -47,6 +47,8 @@ fn component_name(c: Component) -> &'static str {
         Component::HtpLeft => "htp_left",
         Component::Fuselage => "fuselage",
         Component::Fin => "fin",
+        Component::PylonRight => "pylon_right",
+        Component::PylonLeft => "pylon_left",
     }
 }
 

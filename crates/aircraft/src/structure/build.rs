@@ -1,11 +1,14 @@
 //! Build the airframe beam model (nodes, elements, lumped masses) from `[structure]`.
 //!
 //! Node order: fuselage (nose → tail), right wing, left wing, right HTP, left HTP, fin (each
-//! root → tip). The left halves are the mirror images (`y → −y`) of the right halves given in the
-//! file. Each wing/HTP half and the fin hangs on the fuselage node nearest to its first node by an
-//! attachment element with the first station's section.
+//! root → tip), then the engine node of each pylon (right, left). The left halves are the mirror
+//! images (`y → −y`) of the right halves given in the file. Each wing/HTP half and the fin hangs
+//! on the fuselage node nearest to its first node by an attachment element with the first
+//! station's section; each pylon is one element from the wing node in its engine's streamwise
+//! section (nearest in the y–z plane) to its engine node. Engine nodes belong to the wing
+//! component of their side, pylon elements to [`Component::PylonRight`]/[`Component::PylonLeft`].
 
-use super::config::{BeamConfig, MassComponent, StructureConfig};
+use super::config::{BeamConfig, MassComponent, PylonConfig, StructureConfig};
 use super::fe::{BeamElement, FeModel, NodeMass, Section};
 use super::Component;
 use crate::error::AircraftError;
@@ -33,6 +36,22 @@ fn section(b: &BeamConfig, a: usize, c: usize) -> Section {
         mass_kg_m: mean(&b.mass_kg_m),
         ip_kgm2_m: mean(&b.ip_kgm2_m),
     }
+}
+
+fn pylon_section(p: &PylonConfig) -> Section {
+    Section {
+        ea_n: p.ea_n,
+        gj_nm2: p.gj_nm2,
+        ei_flap_nm2: p.ei_flap_nm2,
+        ei_chord_nm2: p.ei_chord_nm2,
+        mass_kg_m: p.mass_kg_m,
+        ip_kgm2_m: p.ip_kgm2_m,
+    }
+}
+
+/// Distance squared in the y–z plane (the streamwise section of a lifting surface).
+fn dist2_yz(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
 }
 
 fn mirror(p: [f64; 3]) -> [f64; 3] {
@@ -108,6 +127,43 @@ impl Airframe {
         attach(&cfg.htp, Component::HtpLeft, true, &mut fe);
         attach(&cfg.fin, Component::Fin, false, &mut fe);
 
+        // Pylons: wing node in the engine's streamwise section → engine node.
+        let n_beam_nodes = fe.nodes.len();
+        for p in &cfg.pylons {
+            for (wing, pylon, place) in [
+                (Component::WingRight, Component::PylonRight, p.engine_node_m),
+                (
+                    Component::WingLeft,
+                    Component::PylonLeft,
+                    mirror(p.engine_node_m),
+                ),
+            ] {
+                let root = (0..n_beam_nodes)
+                    .filter(|&n| node_component[n] == wing)
+                    .min_by(|&a, &b| {
+                        dist2_yz(fe.nodes[a], place).total_cmp(&dist2_yz(fe.nodes[b], place))
+                    })
+                    .ok_or_else(|| {
+                        AircraftError::Structure(format!("pylon `{}`: no wing node", p.name))
+                    })?;
+                let flap = if wing == Component::WingLeft {
+                    mirror(p.flap_axis)
+                } else {
+                    p.flap_axis
+                };
+                fe.nodes.push(place);
+                node_component.push(wing);
+                fe.elements.push(BeamElement {
+                    i: root,
+                    j: fe.nodes.len() - 1,
+                    section: pylon_section(p),
+                    flap_axis: flap,
+                });
+                element_component.push(pylon);
+            }
+        }
+        let engine_node = |n: usize| n >= n_beam_nodes;
+
         // Lumped masses.
         let mut mass_names = Vec::new();
         for m in &cfg.masses {
@@ -119,27 +175,28 @@ impl Airframe {
                 ];
             }
             for (p, suffix) in place {
+                let on_pylon = m.component == MassComponent::Pylon;
                 let comp = match m.component {
                     MassComponent::Fuselage => Component::Fuselage,
                     MassComponent::Fin => Component::Fin,
-                    MassComponent::Wing if p[1] < 0.0 => Component::WingLeft,
-                    MassComponent::Wing => Component::WingRight,
+                    MassComponent::Wing | MassComponent::Pylon if p[1] < 0.0 => Component::WingLeft,
+                    MassComponent::Wing | MassComponent::Pylon => Component::WingRight,
                     MassComponent::Htp if p[1] < 0.0 => Component::HtpLeft,
                     MassComponent::Htp => Component::HtpRight,
                 };
-                // Fuselage: nearest node. Lifting surfaces: the node nearest in the y–z plane,
-                // i.e. at the mass's streamwise section (an engine on its pylon ahead of the
+                // Fuselage and pylons: nearest node. Lifting surfaces: the beam node nearest in
+                // the y–z plane, i.e. at the mass's streamwise section (a mass ahead of the
                 // swept elastic axis hangs on the node at its own span station).
                 let d2 = |n: usize| {
                     let q = fe.nodes[n];
-                    if comp == Component::Fuselage {
+                    if comp == Component::Fuselage || on_pylon {
                         dist2(q, p)
                     } else {
-                        dist2([0.0, q[1], q[2]], [0.0, p[1], p[2]])
+                        dist2_yz(q, p)
                     }
                 };
                 let node = (0..fe.nodes.len())
-                    .filter(|&n| node_component[n] == comp)
+                    .filter(|&n| node_component[n] == comp && engine_node(n) == on_pylon)
                     .min_by(|&a, &b| d2(a).total_cmp(&d2(b)))
                     .ok_or_else(|| {
                         AircraftError::Structure(format!("mass `{}`: no node to attach to", m.name))

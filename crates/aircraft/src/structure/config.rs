@@ -37,10 +37,46 @@ pub struct StructureConfig {
     pub htp: BeamConfig,
     /// Fin (vertical tail) on the symmetry plane, root to tip.
     pub fin: BeamConfig,
+    /// Engine pylons (right side, mirrored to the left): each one beam element from the wing to
+    /// an engine node (see [`PylonConfig`]).
+    #[serde(default)]
+    pub pylons: Vec<PylonConfig>,
     /// Lumped masses (engines, fuel, payload, systems) rigidly attached to a node of their
     /// component (see [`PointMassConfig`]).
     #[serde(default)]
     pub masses: Vec<PointMassConfig>,
+}
+
+/// An engine pylon (`[[structure.pylons]]`), given for the right side and mirrored to the left:
+/// one uniform beam element from the wing node in the engine's streamwise section (the wing node
+/// nearest to `engine_node_m` in the y–z plane) to a node at `engine_node_m`, which carries the
+/// engine (a lumped mass with `component = "pylon"`). The element spans the wing box from its
+/// elastic axis to the front spar and the pylon proper, so its section properties are effective
+/// values: a cantilever of length `L` gives the engine a translational stiffness `3 EI / L³`
+/// across its axis (N/m) and a rotational one `GJ / L` about it (N·m/rad).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PylonConfig {
+    /// What it carries (e.g. "inboard pylon").
+    pub name: String,
+    /// Position of the engine node (body axes, m, `y > 0`).
+    pub engine_node_m: [f64; 3],
+    /// Reference direction of the element's local z′ axis (as [`BeamConfig::flap_axis`]):
+    /// `[0, 0, 1]` makes `ei_flap_nm2` the vertical and `ei_chord_nm2` the lateral bending
+    /// stiffness.
+    pub flap_axis: [f64; 3],
+    /// Bending stiffness for deflection along z′ (vertical), N·m².
+    pub ei_flap_nm2: f64,
+    /// Bending stiffness for deflection along y′ (lateral), N·m².
+    pub ei_chord_nm2: f64,
+    /// Torsional stiffness about the element axis, N·m².
+    pub gj_nm2: f64,
+    /// Axial stiffness, N.
+    pub ea_n: f64,
+    /// Distributed mass per unit length, kg/m.
+    pub mass_kg_m: f64,
+    /// Polar mass moment of inertia per unit length about the element axis, kg·m²/m.
+    pub ip_kgm2_m: f64,
 }
 
 /// One beam: node positions and section properties per node (station).
@@ -81,11 +117,13 @@ pub enum MassComponent {
     Htp,
     /// The fin.
     Fin,
+    /// An engine node at the end of a pylon (the nearest one, on the side of the mass).
+    Pylon,
 }
 
 /// A lumped mass (`[[structure.masses]]`), attached by a rigid link to a node of its component:
-/// the nearest node on the fuselage, the node nearest in the y–z plane (the mass's own streamwise
-/// section) on wing, HTP and fin.
+/// the nearest node on the fuselage and among the pylons' engine nodes, the node nearest in the
+/// y–z plane (the mass's own streamwise section) on wing, HTP and fin.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointMassConfig {
@@ -120,8 +158,18 @@ impl StructureConfig {
         self.wing.validate("structure.wing", 1, Plane::Right)?;
         self.htp.validate("structure.htp", 1, Plane::Right)?;
         self.fin.validate("structure.fin", 1, Plane::Symmetry)?;
+        for (i, p) in self.pylons.iter().enumerate() {
+            p.validate(&format!("structure.pylons[{i}]"))?;
+        }
         for (i, m) in self.masses.iter().enumerate() {
             m.validate(&format!("structure.masses[{i}]"))?;
+            if m.component == MassComponent::Pylon && self.pylons.is_empty() {
+                return Err(AircraftError::range(
+                    format!("structure.masses[{i}].component"),
+                    "pylon",
+                    "a component that exists (no [[structure.pylons]] given)",
+                ));
+            }
         }
         Ok(())
     }
@@ -219,6 +267,38 @@ impl BeamConfig {
             for (i, &v) in values.iter().enumerate() {
                 positive(format!("{name}.{field}[{i}]"), v)?;
             }
+        }
+        Ok(())
+    }
+}
+
+impl PylonConfig {
+    fn validate(&self, name: &str) -> Result<(), AircraftError> {
+        let p = self.engine_node_m;
+        if p.iter().any(|c| !c.is_finite()) || p[1] <= 0.0 {
+            return Err(AircraftError::range(
+                format!("{name}.engine_node_m"),
+                format!("{p:?}"),
+                "finite with y > 0 (give the right side; the left is mirrored)",
+            ));
+        }
+        let fa = self.flap_axis;
+        if !fa.iter().all(|c| c.is_finite()) || fa.iter().all(|&c| c == 0.0) {
+            return Err(AircraftError::range(
+                format!("{name}.flap_axis"),
+                format!("{fa:?}"),
+                "a non-zero finite vector",
+            ));
+        }
+        for (field, v) in [
+            ("ei_flap_nm2", self.ei_flap_nm2),
+            ("ei_chord_nm2", self.ei_chord_nm2),
+            ("gj_nm2", self.gj_nm2),
+            ("ea_n", self.ea_n),
+            ("mass_kg_m", self.mass_kg_m),
+            ("ip_kgm2_m", self.ip_kgm2_m),
+        ] {
+            positive(format!("{name}.{field}"), v)?;
         }
         Ok(())
     }

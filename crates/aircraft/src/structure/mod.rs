@@ -33,24 +33,35 @@ pub enum Component {
     HtpRight,
     /// Fin (vertical tail, symmetry plane).
     Fin,
+    /// Right-wing engine pylons (their elements; the engine nodes belong to
+    /// [`Component::WingRight`], so engine loads count as wing loads).
+    PylonRight,
+    /// Left-wing engine pylons (elements; engine nodes belong to [`Component::WingLeft`]).
+    PylonLeft,
 }
 
 impl Component {
-    /// All components, in node order.
-    pub const ALL: [Component; 6] = [
+    /// All components, in node order (the pylons' engine nodes come last).
+    pub const ALL: [Component; 8] = [
         Component::Fuselage,
         Component::WingRight,
         Component::WingLeft,
         Component::HtpRight,
         Component::HtpLeft,
         Component::Fin,
+        Component::PylonRight,
+        Component::PylonLeft,
     ];
 
-    /// The component group used in mode labels: `"fuselage"`, `"wing"`, `"htp"` or `"fin"`.
+    /// The component group used in mode labels: `"fuselage"`, `"wing"` (pylons included),
+    /// `"htp"` or `"fin"`.
     pub fn group(self) -> &'static str {
         match self {
             Component::Fuselage => "fuselage",
-            Component::WingLeft | Component::WingRight => "wing",
+            Component::WingLeft
+            | Component::WingRight
+            | Component::PylonLeft
+            | Component::PylonRight => "wing",
             Component::HtpLeft | Component::HtpRight => "htp",
             Component::Fin => "fin",
         }
