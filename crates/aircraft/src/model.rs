@@ -456,6 +456,9 @@ impl FlexibleAircraft {
         let (vy, vz) = rest.split_at_mut(n4);
         let (ox, rest) = omega.split_at_mut(n4);
         let (oy, oz) = rest.split_at_mut(n4);
+        // All slices of length `n` (no bounds checks in the loop: it vectorises).
+        let (vx, vy, vz) = (&mut vx[..n], &mut vy[..n], &mut vz[..n]);
+        let (ox, oy, oz) = (&mut ox[..n], &mut oy[..n], &mut oz[..n]);
         for k in 0..n {
             let wxr = cross(w, [ax[k], ay[k], az[k]]);
             vx[k] += v[0] + wxr[0];

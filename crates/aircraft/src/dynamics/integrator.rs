@@ -166,14 +166,13 @@ impl Rk4 {
         x: &mut [f64],
     ) -> Result<(), AircraftError> {
         let h = self.dt;
-        let n = x.len();
         let pairs = &self.pairs[..];
         // K₁ at xₙ.
         sys.rhs(t, x, &mut self.k1);
         Self::remove_linear(pairs, x, &mut self.k1);
         // K₂ at E(h/2)(xₙ + h/2 K₁).
-        for i in 0..n {
-            self.tmp[i] = x[i] + 0.5 * h * self.k1[i];
+        for ((t, &xi), &k) in self.tmp.iter_mut().zip(x.iter()).zip(&self.k1) {
+            *t = xi + 0.5 * h * k;
         }
         Self::propagate(pairs, half, &mut self.tmp);
         sys.rhs(t + 0.5 * h, &self.tmp, &mut self.k2);
@@ -181,8 +180,8 @@ impl Rk4 {
         // K₃ at E(h/2) xₙ + h/2 K₂.
         self.tmp.copy_from_slice(x);
         Self::propagate(pairs, half, &mut self.tmp);
-        for i in 0..n {
-            self.tmp[i] += 0.5 * h * self.k2[i];
+        for (t, &k) in self.tmp.iter_mut().zip(&self.k2) {
+            *t += 0.5 * h * k;
         }
         sys.rhs(t + 0.5 * h, &self.tmp, &mut self.k3);
         Self::remove_linear(pairs, &self.tmp, &mut self.k3);
@@ -191,20 +190,20 @@ impl Rk4 {
         Self::propagate(pairs, half, &mut self.k4);
         self.tmp.copy_from_slice(x);
         Self::propagate(pairs, full, &mut self.tmp);
-        for i in 0..n {
-            self.tmp[i] += h * self.k4[i];
+        for (t, &k) in self.tmp.iter_mut().zip(&self.k4) {
+            *t += h * k;
         }
         sys.rhs(t + h, &self.tmp, &mut self.k4);
         Self::remove_linear(pairs, &self.tmp, &mut self.k4);
         // xₙ₊₁ = E(h)(xₙ + h/6 K₁) + h/3 E(h/2)(K₂ + K₃) + h/6 K₄.
-        for i in 0..n {
-            x[i] += h / 6.0 * self.k1[i];
-            self.k2[i] += self.k3[i];
+        for (((xi, &k1), k2), &k3) in x.iter_mut().zip(&self.k1).zip(&mut self.k2).zip(&self.k3) {
+            *xi += h / 6.0 * k1;
+            *k2 += k3;
         }
         Self::propagate(pairs, full, x);
         Self::propagate(pairs, half, &mut self.k2);
-        for i in 0..n {
-            x[i] += h / 3.0 * self.k2[i] + h / 6.0 * self.k4[i];
+        for ((xi, &k2), &k4) in x.iter_mut().zip(&self.k2).zip(&self.k4) {
+            *xi += h / 3.0 * k2 + h / 6.0 * k4;
         }
         sys.project(x);
         if let Some((i, value, reason)) = sys.check(x) {
