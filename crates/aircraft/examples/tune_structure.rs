@@ -1,14 +1,17 @@
 //! One-off tuning of the default aircraft's structure to the paper's Table 2 (DESIGN.md 4.6).
 //!
 //! The `[structure]` section of `data/aircraft/transport4.toml` is generated from 747-class
-//! geometry and a handful of parameters (log scale factors of the root stiffnesses and masses,
-//! stiffness taper exponents, payload spread); differential evolution (crate `optim`) with a
-//! Nelder–Mead polish minimises
+//! geometry and 22 parameters (log scale factors of the root stiffnesses and masses, stiffness
+//! taper exponents, payload spread, fuel offset, and the bending stiffnesses of the inboard and
+//! outboard engine pylons); differential evolution (crate `optim`) with a Nelder–Mead polish
+//! minimises
 //!
 //! * the squared log errors of the 12 lowest flexible frequencies against Table 2, both sorted,
-//!   and of the symmetric and antisymmetric subsets against Table 2's subsets;
-//! * a penalty per position where the symmetry sequence differs from Table 2's (ties in Table 2
-//!   may come in either order);
+//!   and of the symmetric and antisymmetric subsets against Table 2's subsets, each with a steep
+//!   extra penalty beyond ±7 % (the tests allow ±10 %);
+//! * a penalty of 1 per position where the symmetry sequence differs from Table 2's (ties in
+//!   Table 2 may come in either order), and up to 0.5 for two neighbouring modes of different
+//!   symmetry closer than 1 % whose swap would break it (the order must have a margin);
 //! * the squared log errors of Ixx, Iyy, Izz (and, with a small weight, Ixz) against NASA
 //!   CR-2144 (mass and CG are exact by construction: the payload takes up the rest of the 290 t
 //!   and is placed to put the CG at 25 % MAC);
@@ -16,7 +19,12 @@
 //!
 //! The search bounds (see `bounds`) keep every distribution within what a 747-class airframe
 //! can have, so the optimiser cannot buy the frequencies with, say, a wing as soft chordwise as
-//! flapwise.
+//! flapwise. Without pylons (engines rigidly on the wing, the first version of this tuner) the
+//! best bounded result had only nine of twelve modes within 10 %: the only second low symmetric
+//! mode was the fuselage's vertical bending, which splits about 1.6 : 1 from the wing's first
+//! bending, so Table 2's 6.9 / 7.5 rad/s symmetric pair was out of reach. Engines on flexible
+//! pylons supply the local engine modes (nearly equal symmetric and antisymmetric frequencies,
+//! like Table 2's three "wing" pairs).
 //!
 //! Usage (release build recommended):
 //! * `cargo run --release -p aircraft --example tune_structure -- eval [FILE]` — print the modes
@@ -24,18 +32,13 @@
 //!   aircraft), with their kinetic-energy shares and the leading strain-energy shares;
 //! * `cargo run --release -p aircraft --example tune_structure -- tune OUT.toml [GENERATIONS]` —
 //!   run the tuning and write the tuned `[structure]` body (everything after `damping_ratio`).
-//!   The search is reproducible (ChaCha8 seed 2014, population 60, serial evaluation; about
-//!   14 000 evaluations, ~12 min on one core for 200 generations), progress on stderr every 1000
-//!   evaluations. `tune OUT.toml 200` ends at cost 2.06: Table 2's symmetry sequence and nine of
-//!   twelve modes within 10 %, but the first symmetric pair at 5.9/9.4 rad/s (Table 2: 6.9/7.5)
-//!   and a wing box and fuselage (EI 4.5e9 and 1.05e10 N·m² at the root) 4–6 times softer than
-//!   thin-wall estimates of a 747's;
-//! * `cargo run --release -p aircraft --example tune_structure -- point X1,…,X18 [OUT.toml]` —
+//!   The search is reproducible (ChaCha8 seed 2014, population 60, serial evaluation, the
+//!   start members of `initial_members`; about 14 500 evaluations, ~14 min on one core for 200
+//!   generations), progress on stderr every 1000 evaluations. The shipped section is the result
+//!   of `tune OUT.toml 200` (cost 0.059): all twelve sorted frequencies within 7 % of Table 2
+//!   in its symmetry sequence, Ixx/Iyy/Izz within 4 % of CR-2144;
+//! * `cargo run --release -p aircraft --example tune_structure -- point X1,…,X22 [OUT.toml]` —
 //!   the modes of one parameter vector (as printed by `tune`), optionally writing its body.
-//!   `point -0.4,-0.6,0,4,2.0794,-0.47,4,0,0.1823,-0.3567,0,0,0,0,1,0.5,0,0` is the shipped
-//!   first-estimate stiffness with the distributed masses scaled (0.67 wing, 0.55 fuselage) to
-//!   290 t and the CR-2144 inertias (Ixx 2.44e7, Iyy 4.58e7, Izz 6.86e7 kg·m²); its wing GJ/EI
-//!   of 0.625 is below the tuning bound.
 //!
 //! The data file holds the generated numbers; `tests/structure_modes.rs` recomputes the modes
 //! from the file. Running this is never needed at run time.
@@ -696,8 +699,12 @@ impl Problem for Tune {
             0.0,
             0.0,
         ];
-        // The best of a first pylon run (cost 0.25, all twelve within 5 % but a symmetric mode
-        // 0.8 % below an antisymmetric one at 16 rad/s, against Table 2's order).
+        // The chain of earlier pylon runs that led to the shipped result (each the best of a
+        // `tune … 200` with the members before it): x2 with a sequence penalty of 0.2 (all twelve
+        // within 5 %, but a symmetric mode 0.8 % below an antisymmetric one at 16 rad/s, against
+        // Table 2's order); x3 with the penalty 1 (the order right, but hanging on two
+        // near-degenerate pairs); x4 with the 1 % margin term (Iyy 9.6 % high with the inertia
+        // weight 0.3, now 1).
         let x3 = vec![
             -0.5075, -0.2829, -2.0275, 2.0884, 2.4004, 0.5858, 2.0299, 0.5046, -0.3535, -0.7290,
             -2.7107, -0.8414, -2.0876, -0.2324, 0.8485, 0.7665, 0.3167, 0.9504, 1.0437, -1.1938,
