@@ -149,3 +149,68 @@ fn too_many_modes_and_bad_damping_are_errors() {
     let e = ModalModel::from_config(&s, 12, -0.1).unwrap_err();
     assert!(e.to_string().contains("damping_ratio"), "{e}");
 }
+
+#[test]
+fn non_positive_pylon_stiffness_and_pylon_mass_without_pylons_are_named() {
+    // The first pylon's lateral stiffness set to zero.
+    let text = DEFAULT_AIRCRAFT_TOML;
+    let i = text.find("[[structure.pylons]]").unwrap();
+    let j = i + text[i..].find("ei_chord_nm2 = ").unwrap();
+    let k = j + text[j..].find('\n').unwrap();
+    let bad = format!("{}ei_chord_nm2 = 0.0{}", &text[..j], &text[k..]);
+    let err = structure_of(&bad).unwrap_err();
+    assert!(
+        err.contains("structure.pylons[0].ei_chord_nm2") && err.contains("> 0"),
+        "{err}"
+    );
+    // An engine on a pylon in a file without pylons.
+    let mut s = structure_of(DEFAULT_AIRCRAFT_TOML).unwrap();
+    s.pylons.clear();
+    let err = s.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("structure.masses[") && err.contains("component"),
+        "{err}"
+    );
+}
+
+#[test]
+fn engines_hang_on_pylon_elements_from_the_wing_node_at_their_station() {
+    let s = structure_of(DEFAULT_AIRCRAFT_TOML).unwrap();
+    let m = ModalModel::from_config(&s, 12, 0.03).unwrap();
+    let af = m.airframe();
+    let pylons: Vec<usize> = (0..af.fe.elements.len())
+        .filter(|&e| {
+            matches!(
+                af.element_component[e],
+                aircraft::structure::Component::PylonRight
+                    | aircraft::structure::Component::PylonLeft
+            )
+        })
+        .collect();
+    assert_eq!(pylons.len(), 2 * s.pylons.len());
+    for &e in &pylons {
+        let el = af.fe.elements[e];
+        let (root, engine) = (af.fe.nodes[el.i], af.fe.nodes[el.j]);
+        // Root on the wing beam at the engine's span station; engine node at the file's place.
+        assert!((root[1] - engine[1]).abs() < 1e-9, "{root:?} {engine:?}");
+        let right = [engine[0], engine[1].abs(), engine[2]];
+        let given = s
+            .pylons
+            .iter()
+            .any(|p| (0..3).all(|k| (p.engine_node_m[k] - right[k]).abs() < 1e-12));
+        assert!(given, "engine node {engine:?}");
+        // The engine masses ride on the engine node, and nothing else does.
+        let on: Vec<&str> = af
+            .fe
+            .masses
+            .iter()
+            .zip(&af.mass_names)
+            .filter(|(pm, _)| pm.node == el.j)
+            .map(|(_, n)| n.as_str())
+            .collect();
+        assert!(
+            on.len() == 1 && on[0].contains("engine"),
+            "masses on the engine node: {on:?}"
+        );
+    }
+}
