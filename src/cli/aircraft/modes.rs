@@ -265,25 +265,29 @@ fn project(p: [f64; 3], view: View) -> (f64, f64) {
     }
 }
 
-/// Node chains (root → tip, attachment node first) of every component.
+/// Node chains (root → tip, attachment node first) of every component; a component whose
+/// elements do not continue one another (the engine pylons) gives one chain per run.
 fn chains(m: &ModalModel) -> Vec<Vec<usize>> {
     let af = m.airframe();
-    Component::ALL
-        .iter()
-        .map(|&c| {
-            let mut chain = Vec::new();
-            for (e, el) in af.fe.elements.iter().enumerate() {
-                if af.element_component[e] == c {
-                    if chain.is_empty() {
-                        chain.push(el.i);
+    let mut out = Vec::new();
+    for &c in &Component::ALL {
+        let mut chain: Vec<usize> = Vec::new();
+        for (e, el) in af.fe.elements.iter().enumerate() {
+            if af.element_component[e] == c {
+                if chain.last() != Some(&el.i) {
+                    if !chain.is_empty() {
+                        out.push(std::mem::take(&mut chain));
                     }
-                    chain.push(el.j);
+                    chain.push(el.i);
                 }
+                chain.push(el.j);
             }
-            chain
-        })
-        .filter(|c| !c.is_empty())
-        .collect()
+        }
+        if !chain.is_empty() {
+            out.push(chain);
+        }
+    }
+    out
 }
 
 fn figure(m: &ModalModel, view: View) -> Figure {
@@ -353,8 +357,16 @@ fn line_of(
     comps: &[Component],
     key: impl Fn([f64; 3]) -> f64,
 ) -> Vec<(f64, usize)> {
+    // Only nodes on the components' own beams (not the engine nodes at the pylon tips).
+    let af = m.airframe();
+    let on_beam = |n: usize| {
+        (0..af.fe.elements.len()).any(|e| {
+            comps.contains(&af.element_component[e])
+                && (af.fe.elements[e].i == n || af.fe.elements[e].j == n)
+        })
+    };
     let mut v: Vec<(f64, usize)> = (0..m.nodes.len())
-        .filter(|&n| comps.contains(&m.nodes[n].component))
+        .filter(|&n| comps.contains(&m.nodes[n].component) && on_beam(n))
         .map(|n| (key(m.nodes[n].pos_m), n))
         .collect();
     v.sort_by(|a, b| a.0.total_cmp(&b.0));
