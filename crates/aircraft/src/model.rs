@@ -553,9 +553,13 @@ impl FlexibleAircraft {
     /// Right-hand side `ẋ = f(t, x, u, gust)` into `dx` (no allocation). The forces, moments
     /// and accelerations of this evaluation are kept in [`FlexibleAircraft::last`].
     ///
-    /// On x86-64 processors with AVX2 the same code runs compiled for 256-bit vectors (selected
-    /// at run time); the operations and their order are the same, so are the results, except
-    /// for the fused multiply–adds of the mode-shape products (see [`ElementShapes`]).
+    /// On x86-64 processors with AVX-512F (else AVX2) the same code runs compiled for 512-bit
+    /// (256-bit) vectors, the lifting strips in blocks of 8 (4), selected at run time; the
+    /// operations and their order are the same, so are the results, except for the fused
+    /// multiply–adds of the mode-shape products (see [`ElementShapes`]), which are the same in
+    /// both vector forms. State values below the smallest normal `f64` should be flushed by the
+    /// caller (the simulation does, see `dynamics::simulation::flush_subnormals`): subnormal
+    /// operands make every operation ~100× slower.
     pub fn derivatives<G: GustField + ?Sized>(
         &mut self,
         t: f64,
@@ -565,13 +569,34 @@ impl FlexibleAircraft {
         dx: &mut [f64],
     ) {
         #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor supports AVX-512F (checked just above), the only requirement
+            // of calling a function compiled with `target_feature(enable = "avx512f")`.
+            unsafe { self.derivatives_avx512(t, x, u, gust, dx) };
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked just above), the only requirement of
             // calling a function compiled with `target_feature(enable = "avx2")`.
             unsafe { self.derivatives_avx2(t, x, u, gust, dx) };
             return;
         }
-        self.derivatives_impl(t, x, u, gust, dx);
+        self.derivatives_impl::<G, 4>(t, x, u, gust, dx);
+    }
+
+    /// [`Self::derivatives`] compiled for AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn derivatives_avx512<G: GustField + ?Sized>(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        u: &Controls,
+        gust: &G,
+        dx: &mut [f64],
+    ) {
+        self.derivatives_impl::<G, 8>(t, x, u, gust, dx);
     }
 
     /// [`Self::derivatives`] compiled for AVX2.
@@ -585,11 +610,12 @@ impl FlexibleAircraft {
         gust: &G,
         dx: &mut [f64],
     ) {
-        self.derivatives_impl(t, x, u, gust, dx);
+        self.derivatives_impl::<G, 4>(t, x, u, gust, dx);
     }
 
+    /// The right-hand side with the lifting-strip passes in blocks of `L` strips.
     #[inline(always)]
-    fn derivatives_impl<G: GustField + ?Sized>(
+    fn derivatives_impl<G: GustField + ?Sized, const L: usize>(
         &mut self,
         t: f64,
         x: &[f64],
@@ -617,7 +643,7 @@ impl FlexibleAircraft {
             let w = &mut self.work;
             let arm = (&self.arm[..], self.radius_m);
             Self::kinematics_into(&l, &self.shapes, arm, w, t, x, gust);
-            aero.evaluate_work(rho, &u.surfaces_rad, xa, dxa, w);
+            aero.evaluate_work_blocks::<L>(rho, &u.surfaces_rad, xa, dxa, w);
             (aero_force_n, moment) = w.resultant(&self.arm);
             // Generalised forces Qᵢ = Σ_k uᵢ·F_k + θᵢ·M_k: one transposed blocked product.
             self.shapes.project(&w.force, &w.moment, &mut self.q_gen);

@@ -407,7 +407,7 @@ impl LiftingTable {
     /// Pass 1 for strips `range` (see the module docs): section inputs from the element
     /// kinematics in `w` and the downwash `w.downwash_rad`. Needs [`Self::update_controls`].
     #[inline(always)]
-    pub fn inputs(&self, range: Range<usize>, w: &mut AeroWork) {
+    pub fn inputs<const L: usize>(&self, range: Range<usize>, w: &mut AeroWork) {
         let (s, e, n4) = (range.start, range.end, w.n4);
         // Every array sliced to the range (equal lengths: the block loads need no checks).
         let src = InputSrc {
@@ -453,9 +453,9 @@ impl LiftingTable {
         };
         let n = e - s;
         let mut j = 0;
-        while j + LANES <= n {
-            inputs_block::<LANES>(j, &src, &mut out);
-            j += LANES;
+        while j + L <= n {
+            inputs_block::<L>(j, &src, &mut out);
+            j += L;
         }
         while j < n {
             inputs_block::<1>(j, &src, &mut out);
@@ -519,7 +519,7 @@ impl LiftingTable {
     /// Pass 3 for strips `range`: force and moment (about the quarter chord) into `w.force`,
     /// `w.moment` at air density `rho` (kg/m³).
     #[inline(always)]
-    pub fn loads(&self, range: Range<usize>, rho: f64, w: &mut AeroWork) {
+    pub fn loads<const L: usize>(&self, range: Range<usize>, rho: f64, w: &mut AeroWork) {
         let (s, e, n4) = (range.start, range.end, w.n4);
         let src = LoadSrc {
             vel: axis3(&w.vel, n4, s, e),
@@ -556,9 +556,9 @@ impl LiftingTable {
         ];
         let n = e - s;
         let mut j = 0;
-        while j + LANES <= n {
-            loads_block::<LANES>(j, rho, &src, &mut out);
-            j += LANES;
+        while j + L <= n {
+            loads_block::<L>(j, rho, &src, &mut out);
+            j += L;
         }
         while j < n {
             loads_block::<1>(j, rho, &src, &mut out);

@@ -570,13 +570,27 @@ impl AeroModel {
         dx: &mut [f64],
         w: &mut AeroWork,
     ) -> AeroSummary {
+        self.evaluate_work_blocks::<4>(rho_kg_m3, controls, x, dx, w)
+    }
+
+    /// [`Self::evaluate_work`] with the lifting-strip passes 1 and 3 in blocks of `L` strips
+    /// (4 for 256-bit vectors, 8 for 512-bit; the results do not depend on `L`).
+    #[inline(always)]
+    pub fn evaluate_work_blocks<const L: usize>(
+        &self,
+        rho_kg_m3: f64,
+        controls: &[f64],
+        x: &[f64],
+        dx: &mut [f64],
+        w: &mut AeroWork,
+    ) -> AeroSummary {
         debug_assert_eq!(x.len(), self.n_states);
         debug_assert!(controls.len() >= N_CONTROLS);
         let lt = &self.lifting;
         lt.update_controls(controls, w);
         let wing = self.wing.clone();
         w.downwash_rad[wing.clone()].fill(0.0);
-        lt.inputs(wing.clone(), w);
+        lt.inputs::<L>(wing.clone(), w);
         lt.rates(wing.clone(), x, dx, w);
         let mut cl_side = self.wing_lift(w);
         let mut eps = [0.0; 2];
@@ -593,9 +607,9 @@ impl AeroModel {
             };
         }
         let tail = self.set_tail_downwash(eps, w);
-        lt.inputs(tail.clone(), w);
+        lt.inputs::<L>(tail.clone(), w);
         lt.rates(tail, x, dx, w);
-        lt.loads(0..self.n_lift, rho_kg_m3, w);
+        lt.loads::<L>(0..self.n_lift, rho_kg_m3, w);
         self.bodies.loads(rho_kg_m3, w);
         AeroSummary {
             cl_wing: cl_side,
@@ -636,7 +650,7 @@ impl AeroModel {
         lt.update_controls(controls, w);
         let wing = self.wing.clone();
         w.downwash_rad[wing.clone()].fill(0.0);
-        lt.inputs(wing.clone(), w);
+        lt.inputs::<4>(wing.clone(), w);
         lt.equilibrium(wing, x, w);
         let cl_side = self.wing_lift(w);
         let mut eps = [0.0; 2];
@@ -650,7 +664,7 @@ impl AeroModel {
             }
         }
         let tail = self.set_tail_downwash(eps, w);
-        lt.inputs(tail.clone(), w);
+        lt.inputs::<4>(tail.clone(), w);
         lt.equilibrium(tail, x, w);
     }
 
