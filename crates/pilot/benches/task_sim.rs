@@ -1,10 +1,13 @@
 //! A 120 s dual-axis compensatory task at 100 Hz (12 001 samples, both 9-state pilots, remnant,
-//! 10 + 10 sines per axis, the 5-state controlled element), and one identification-style filter
-//! pass (8192 samples) of one axis.
+//! 10 disturbance sines per axis, the 5-state controlled element) — with the record buffers
+//! reused as a campaign reuses them (`simulate_unchecked_into`), and freshly allocated
+//! (`simulate_unchecked`: adds the OS mapping ~1.6 MB of new pages per run) — and one
+//! identification-style filter pass (8192 samples) of one axis.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use pilot::{
-    simulate_unchecked, ControlledElement, DiscreteAxis, ForcingConfig, PilotParams, TaskSpec,
+    simulate_unchecked, simulate_unchecked_into, ControlledElement, DiscreteAxis, ForcingConfig,
+    PilotParams, TaskRun, TaskSpec,
 };
 use std::hint::black_box;
 
@@ -18,7 +21,11 @@ fn bench(c: &mut Criterion) {
         f.attitude_disturbance(1, 21),
         1,
     );
+    let mut reused = TaskRun::default();
     c.bench_function("task_sim_120s_dual_axis_100hz", |b| {
+        b.iter(|| simulate_unchecked_into(black_box(&params), &ce, &spec, &mut reused).unwrap())
+    });
+    c.bench_function("task_sim_120s_dual_axis_100hz_fresh_buffers", |b| {
         b.iter(|| simulate_unchecked(black_box(&params), &ce, &spec).unwrap())
     });
     let run = simulate_unchecked(&params, &ce, &spec).unwrap();

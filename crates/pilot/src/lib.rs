@@ -40,4 +40,7 @@ pub use loop_analysis::{axis_margins, check_stability, closed_loop, Axis, LoopMa
 pub use model::{axis_ss, dual_ss};
 pub use params::{AxisParams, PilotParams, RemnantParams};
 pub use remnant::Remnant;
-pub use task::{simulate, simulate_unchecked, summarize, AxisSummary, TaskRun, TaskSpec};
+pub use task::{
+    simulate, simulate_unchecked, simulate_unchecked_into, summarize, AxisSummary, TaskRun,
+    TaskSpec,
+};

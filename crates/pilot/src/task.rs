@@ -120,23 +120,26 @@ pub struct AxisRecord {
 }
 
 impl AxisRecord {
-    fn with_capacity(n: usize) -> Self {
-        let v = || Vec::with_capacity(n);
-        Self {
-            demand: v(),
-            error: v(),
-            error_rate: v(),
-            stick: v(),
-            model_stick: v(),
-            remnant: v(),
-            attitude: v(),
-            disturbance: v(),
+    /// Empty every signal, keeping (and growing to `n`) the allocated capacity.
+    fn reset(&mut self, n: usize) {
+        for v in [
+            &mut self.demand,
+            &mut self.error,
+            &mut self.error_rate,
+            &mut self.stick,
+            &mut self.model_stick,
+            &mut self.remnant,
+            &mut self.attitude,
+            &mut self.disturbance,
+        ] {
+            v.clear();
+            v.reserve(n);
         }
     }
 }
 
 /// A simulated run.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct TaskRun {
     /// Sample times, s.
     pub t: Vec<f64>,
@@ -236,7 +239,6 @@ struct AxisState<'a> {
     demand: Option<&'a [f64]>,
     target: Option<SinesSampler>,
     dist: Option<SinesSampler>,
-    rec: AxisRecord,
 }
 
 impl AxisState<'_> {
@@ -299,6 +301,20 @@ pub fn simulate_unchecked(
     element: &ControlledElement,
     spec: &TaskSpec,
 ) -> Result<TaskRun> {
+    let mut run = TaskRun::default();
+    simulate_unchecked_into(params, element, spec, &mut run)?;
+    Ok(run)
+}
+
+/// [`simulate_unchecked`] writing into `run`, whose signal buffers are reused: a campaign
+/// that simulates many runs on one thread allocates (and the OS maps) the ~1.6 MB of a
+/// 120 s record once instead of per run. On error `run` holds the samples before the stop.
+pub fn simulate_unchecked_into(
+    params: &PilotParams,
+    element: &ControlledElement,
+    spec: &TaskSpec,
+    run: &mut TaskRun,
+) -> Result<()> {
     let ce_d = element.model.c2d_zoh(spec.dt_s)?;
     let sig = element.signals;
     let ports = Ports {
@@ -306,14 +322,14 @@ pub fn simulate_unchecked(
         outputs: [sig.theta, sig.q, sig.phi, sig.p],
     };
     match ce_d.a.nrows() {
-        0..=4 => run_loop(params, element, spec, Fixed::<4>::new(&ce_d, ports)),
-        5 => run_loop(params, element, spec, Fixed::<5>::new(&ce_d, ports)),
-        6 => run_loop(params, element, spec, Fixed::<6>::new(&ce_d, ports)),
-        7..=8 => run_loop(params, element, spec, Fixed::<8>::new(&ce_d, ports)),
-        9..=12 => run_loop(params, element, spec, Fixed::<12>::new(&ce_d, ports)),
-        13..=16 => run_loop(params, element, spec, Fixed::<16>::new(&ce_d, ports)),
-        17..=32 => run_loop(params, element, spec, Fixed::<32>::new(&ce_d, ports)),
-        _ => run_loop(params, element, spec, General::new(&ce_d, ports)),
+        0..=4 => run_loop(params, element, spec, Fixed::<4>::new(&ce_d, ports), run),
+        5 => run_loop(params, element, spec, Fixed::<5>::new(&ce_d, ports), run),
+        6 => run_loop(params, element, spec, Fixed::<6>::new(&ce_d, ports), run),
+        7..=8 => run_loop(params, element, spec, Fixed::<8>::new(&ce_d, ports), run),
+        9..=12 => run_loop(params, element, spec, Fixed::<12>::new(&ce_d, ports), run),
+        13..=16 => run_loop(params, element, spec, Fixed::<16>::new(&ce_d, ports), run),
+        17..=32 => run_loop(params, element, spec, Fixed::<32>::new(&ce_d, ports), run),
+        _ => run_loop(params, element, spec, General::new(&ce_d, ports), run),
     }
 }
 
@@ -323,9 +339,14 @@ fn run_loop<E: ElementStep>(
     element: &ControlledElement,
     spec: &TaskSpec,
     mut ce: E,
-) -> Result<TaskRun> {
+    run: &mut TaskRun,
+) -> Result<()> {
     let dt = spec.dt_s;
     let steps = (spec.duration_s / dt).round() as usize + 1;
+    run.t.clear();
+    run.t.extend((0..steps).map(|k| k as f64 * dt));
+    run.pitch.reset(steps);
+    run.roll.reset(steps);
     let mut pilots = DualAxisStep::new(
         &DiscreteAxis::new(&params.pitch, dt),
         &DiscreteAxis::new(&params.roll, dt),
@@ -336,26 +357,25 @@ fn run_loop<E: ElementStep>(
         demand: None,
         target: task.target.as_ref().map(|s| s.sampler(0.0, dt)),
         dist: task.disturbance.as_ref().map(|s| s.sampler(0.0, dt)),
-        rec: AxisRecord::with_capacity(steps),
     };
     let mut ax = [
         mk(&spec.pitch, params.remnant.pitch_variance, 0),
         mk(&spec.roll, params.remnant.roll_variance, 1),
     ];
+    let mut recs = [&mut run.pitch, &mut run.roll];
     ax[0].demand = spec.pitch.demand_rad.as_deref();
     ax[1].demand = spec.roll.demand_rad.as_deref();
-    let t: Vec<f64> = (0..steps).map(|k| k as f64 * dt).collect();
-    for (k, &tk) in t.iter().enumerate() {
+    for (k, &tk) in run.t.iter().enumerate() {
         // 1. stick from the pilot state (strictly proper) plus remnant, saturated
         let mut stick = [0.0; 2];
         let model_stick = pilots.output();
-        for (i, a) in ax.iter_mut().enumerate() {
+        for ((i, a), rec) in ax.iter_mut().enumerate().zip(recs.iter_mut()) {
             let m = model_stick[i];
             let n = a.remnant.next_sample();
             stick[i] = (m + n).clamp(-1.0, 1.0);
-            a.rec.model_stick.push(m);
-            a.rec.remnant.push(n);
-            a.rec.stick.push(stick[i]);
+            rec.model_stick.push(m);
+            rec.remnant.push(n);
+            rec.stick.push(stick[i]);
         }
         // 2. gearing → element output [θ, q, φ, p] at this sample
         let u_ce = [
@@ -365,7 +385,7 @@ fn run_loop<E: ElementStep>(
         let y_ce = ce.output(u_ce);
         // 3. errors, display delay, pilot update
         let mut u = [[0.0; 2]; 3];
-        for (i, a) in ax.iter_mut().enumerate() {
+        for ((i, a), rec) in ax.iter_mut().enumerate().zip(recs.iter_mut()) {
             let (mut r, mut rdot) = a.demand_at(k, dt);
             if let Some(s) = a.target.as_mut() {
                 let (v, w) = s.next_value_rate();
@@ -388,11 +408,11 @@ fn run_loop<E: ElementStep>(
             for (u, shown) in u.iter_mut().zip(shown.iter()) {
                 u[i] = *shown;
             }
-            a.rec.demand.push(shown[0]);
-            a.rec.error.push(shown[1]);
-            a.rec.error_rate.push(shown[2]);
-            a.rec.attitude.push(att);
-            a.rec.disturbance.push(d);
+            rec.demand.push(shown[0]);
+            rec.error.push(shown[1]);
+            rec.error_rate.push(shown[2]);
+            rec.attitude.push(att);
+            rec.disturbance.push(d);
         }
         if spec.feedforward {
             pilots.advance::<true>(u);
@@ -401,12 +421,7 @@ fn run_loop<E: ElementStep>(
         }
         ce.advance(u_ce);
     }
-    let [p, r] = ax;
-    Ok(TaskRun {
-        t,
-        pitch: p.rec,
-        roll: r.rec,
-    })
+    Ok(())
 }
 
 /// Summary of both axes of a run, with the linear margins of each axis.

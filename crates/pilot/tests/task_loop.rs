@@ -4,7 +4,8 @@ use lti::{feedback, interconnect, series, summing_junction, Complex, StateSpace}
 use nalgebra::DMatrix;
 use pilot::loop_analysis::{axis_margins, closed_loop, Axis};
 use pilot::{
-    simulate, summarize, ControlledElement, ForcingConfig, PilotError, PilotParams, TaskSpec,
+    simulate, summarize, ControlledElement, ForcingConfig, PilotError, PilotParams, TaskRun,
+    TaskSpec,
 };
 
 fn default_spec(seed: u64) -> TaskSpec {
@@ -48,6 +49,27 @@ fn default_compensatory_run_is_stable_and_reduces_the_error() {
     assert_eq!(again.pitch.stick, run.pitch.stick);
     let other = simulate(&params, &ce, &default_spec(43)).unwrap();
     assert_ne!(other.pitch.stick, run.pitch.stick);
+}
+
+#[test]
+fn reused_buffers_give_the_fresh_run() {
+    let params = PilotParams::typical();
+    let ce = ControlledElement::default_element();
+    let mut run = TaskRun::default();
+    // a longer run first, so stale samples would show
+    pilot::simulate_unchecked_into(&params, &ce, &default_spec(3), &mut run).unwrap();
+    let mut short = default_spec(4);
+    short.duration_s = 30.0;
+    pilot::simulate_unchecked_into(&params, &ce, &short, &mut run).unwrap();
+    let fresh = simulate(&params, &ce, &short).unwrap();
+    assert_eq!(run.t, fresh.t);
+    for (a, b) in [(&run.pitch, &fresh.pitch), (&run.roll, &fresh.roll)] {
+        assert_eq!(a.stick, b.stick);
+        assert_eq!(a.error, b.error);
+        assert_eq!(a.error_rate, b.error_rate);
+        assert_eq!(a.attitude, b.attitude);
+        assert_eq!(a.remnant, b.remnant);
+    }
 }
 
 #[test]
