@@ -17,9 +17,12 @@
 //!   and is placed to put the CG at 25 % MAC);
 //! * with a small weight, the mismatch of each mode's moving components with Table 2's.
 //!
-//! The search bounds (see `bounds`) keep every distribution within what a 747-class airframe
-//! can have, so the optimiser cannot buy the frequencies with, say, a wing as soft chordwise as
-//! flapwise. Without pylons (engines rigidly on the wing, the first version of this tuner) the
+//! The search bounds (see `bounds`) tie the distributions together physically, so the optimiser
+//! cannot buy the frequencies with, say, a wing as soft chordwise as flapwise; they are wide on
+//! the softness side (the tuned wing box is 4–6× softer in bending than a thin-wall 747
+//! estimate, the tails ~8–16×), and the shipped result sits at or near three bounds: GJ/EI_flap
+//! = 2.0 at the root (upper bound), the GJ taper 2.07 (lower bound 2.0), the HTP EI scale 0.061
+//! (lower bound 0.05). Without pylons (engines rigidly on the wing, the first version of this tuner) the
 //! best bounded result had only nine of twelve modes within 10 %: the only second low symmetric
 //! mode was the fuselage's vertical bending, which splits about 1.6 : 1 from the wing's first
 //! bending, so Table 2's 6.9 / 7.5 rad/s symmetric pair was out of reach. Engines on flexible

@@ -38,11 +38,14 @@ fn root_bending(n_modes: usize) -> (f64, f64) {
 
 /// The mode-displacement method sums the internal loads of the retained modes only, so at a
 /// static (1 g trim) condition it misses the static part of the truncated modes; force summation
-/// of the external and inertial loads has no such truncation. With the default 12 modes (six
-/// of them mainly engine-on-pylon modes) the root bending moment by mode displacement is 16 %
-/// low; with 20 modes 5.8 %, 30 modes 6.3 %, 40 modes 3.5 %, 60 modes 2.9 % (measured with the
-/// shipped structure). The cross-check is therefore made with 40 retained modes, where it must
-/// agree within 5 %, and the error must shrink from 12 to 40 modes.
+/// of the external and inertial loads has no such truncation. With the default 12 modes (four
+/// of them engine sway on the pylons: the inboard pair at 6.9 rad/s, the outboard pair at
+/// 18.4 rad/s) the root bending moment by mode displacement is 16 % low; with 20 modes 5.8 %,
+/// 30 modes 6.3 %, 40 modes 3.5 %, 60 modes 2.9 % (measured with the shipped structure; not
+/// monotone). The cross-check is therefore made with 40 retained modes, the smallest measured
+/// count that passes with margin, where it must agree within 5 %, and the error must shrink
+/// from 12 to 40 modes. This departs from a 12-mode cross-check: the simulation keeps 12 modes
+/// and recovers its loads by force summation, which this truncation does not affect.
 #[test]
 fn mode_displacement_converges_to_force_summation_at_the_wing_root() {
     let (fs12, md12) = root_bending(12);

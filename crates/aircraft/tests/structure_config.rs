@@ -174,6 +174,40 @@ fn non_positive_pylon_stiffness_and_pylon_mass_without_pylons_are_named() {
 }
 
 #[test]
+fn a_pylon_off_its_wing_station_or_along_its_flap_axis_is_named() {
+    let s = structure_of(DEFAULT_AIRCRAFT_TOML).unwrap();
+    // engine moved 1 m outboard: no wing node at its station
+    let mut off = s.clone();
+    off.pylons[1].engine_node_m[1] += 1.0;
+    let err = ModalModel::from_config(&off, 12, 0.03)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("structure.pylons[1].engine_node_m"), "{err}");
+    // flap reference along the pylon (wing node → engine node)
+    let mut along = s.clone();
+    let af = ModalModel::from_config(&s, 12, 0.03)
+        .unwrap()
+        .airframe()
+        .fe
+        .clone();
+    let root = af
+        .nodes
+        .iter()
+        .filter(|n| {
+            (n[1] - s.pylons[0].engine_node_m[1]).abs() < 1e-9
+                && n[0] != s.pylons[0].engine_node_m[0]
+        })
+        .copied()
+        .next()
+        .unwrap();
+    along.pylons[0].flap_axis = [0, 1, 2].map(|k| s.pylons[0].engine_node_m[k] - root[k]);
+    let err = ModalModel::from_config(&along, 12, 0.03)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("structure.pylons[0].flap_axis"), "{err}");
+}
+
+#[test]
 fn engines_hang_on_pylon_elements_from_the_wing_node_at_their_station() {
     let s = structure_of(DEFAULT_AIRCRAFT_TOML).unwrap();
     let m = ModalModel::from_config(&s, 12, 0.03).unwrap();

@@ -8,18 +8,20 @@ use crate::aero::indicial::{idx, N_SECTION_STATES};
 use std::arch::x86_64::{
     __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_permute2f128_pd, _mm256_set1_pd,
     _mm256_set_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_unpackhi_pd,
-    _mm256_unpacklo_pd,
+    _mm256_unpacklo_pd, _mm256_xor_pd,
 };
 
 #[inline(always)]
 fn load(a: &[f64; 4]) -> __m256d {
-    // SAFETY: `a` is four readable f64 (unaligned load).
+    // SAFETY: `a` is four readable f64 (unaligned load). Only called from this module's
+    // `#[target_feature(enable = "avx2")]` functions, which run after the AVX2 check.
     unsafe { _mm256_loadu_pd(a.as_ptr()) }
 }
 
 #[inline(always)]
 fn store(out: &mut [f64; 4], v: __m256d) {
-    // SAFETY: `out` is four writable f64 (unaligned store).
+    // SAFETY: `out` is four writable f64 (unaligned store). Only called from this module's
+    // `#[target_feature(enable = "avx2")]` functions, which run after the AVX2 check.
     unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) }
 }
 
@@ -108,8 +110,8 @@ pub fn rates(xs: &[f64], ds: &mut [f64], rows: (&[RateRow], RateColsRef<'_>), io
         alpha_e = _mm256_add_pd(alpha_e, _mm256_mul_pd(cg, ag));
         alpha_e = _mm256_add_pd(_mm256_add_pd(alpha_e, x[G1]), x[G2]);
         let im = load4(inv_mach, j);
-        // −1/M exactly (sign flip).
-        let neg_im = _mm256_sub_pd(_mm256_setzero_pd(), im);
+        // −1/M exactly: flip the sign bit (like the portable `-im`, also for ±0)
+        let neg_im = _mm256_xor_pd(im, _mm256_set1_pd(-0.0));
         let four = _mm256_set1_pd(4.0);
         let cn = _mm256_mul_pd(im, _mm256_add_pd(_mm256_mul_pd(four, e[XA]), e[XQ]));
         let c712 = _mm256_set1_pd(7.0 / 12.0);

@@ -133,7 +133,8 @@ impl GustField for DiscreteGustField {
         [0.0, 0.0, -up]
     }
 
-    /// Zero outside `0 ≤ s ≤ 2H` (the support of `atmos::cs25::DiscreteGust::shape`).
+    /// Zero outside `0 ≤ s ≤ 2H` (the support of `atmos::cs25::DiscreteGust::shape`); the field
+    /// is frozen in space, so the time does not enter.
     fn is_zero_near(&self, _t_s: f64, centre_ned_m: [f64; 3], radius_m: f64) -> bool {
         self.path
             .clear_of(centre_ned_m, radius_m, 0.0, 2.0 * self.gust.h_m)
@@ -163,7 +164,7 @@ impl GustField for OneMinusCosine {
         [0.0, 0.0, -up]
     }
 
-    /// Zero outside `0 ≤ s ≤ 2H`.
+    /// Zero outside `0 ≤ s ≤ 2H`; the field is frozen in space, so the time does not enter.
     fn is_zero_near(&self, _t_s: f64, centre_ned_m: [f64; 3], radius_m: f64) -> bool {
         self.path
             .clear_of(centre_ned_m, radius_m, 0.0, 2.0 * self.h_m)

@@ -239,6 +239,7 @@ mod avx2 {
     fn half(a: &[f64; LANES], h: usize) -> __m256d {
         let p = a[4 * h..4 * h + 4].as_ptr();
         // SAFETY: `p` points to four readable f64 (the slice above; unaligned load).
+        // Only called from this module's `#[target_feature(enable = "avx2")]` functions.
         unsafe { _mm256_loadu_pd(p) }
     }
 
@@ -247,6 +248,7 @@ mod avx2 {
     fn store(out: &mut [f64; LANES], h: usize, v: __m256d) {
         let p = out[4 * h..4 * h + 4].as_mut_ptr();
         // SAFETY: `p` points to four writable f64 (the slice above; unaligned store).
+        // Only called from this module's `#[target_feature(enable = "avx2")]` functions.
         unsafe { _mm256_storeu_pd(p, v) }
     }
 
@@ -344,12 +346,14 @@ mod avx512 {
     #[inline(always)]
     fn load(a: &[f64; LANES]) -> __m512d {
         // SAFETY: `a` is eight readable f64 (unaligned load).
+        // Only called from this module's `#[target_feature(enable = "avx512f")]` functions.
         unsafe { _mm512_loadu_pd(a.as_ptr()) }
     }
 
     #[inline(always)]
     fn store(out: &mut [f64; LANES], v: __m512d) {
         // SAFETY: `out` is eight writable f64 (unaligned store).
+        // Only called from this module's `#[target_feature(enable = "avx512f")]` functions.
         unsafe { _mm512_storeu_pd(out.as_mut_ptr(), v) }
     }
 

@@ -39,7 +39,8 @@ pub fn default_step(model: &FlexibleAircraft, tas_m_s: f64) -> f64 {
 #[inline(always)]
 pub fn flush_subnormals(x: &mut [f64]) {
     for v in x.iter_mut() {
-        // Branch-free (vectorises): keeps normal numbers, zeros and non-finite values.
+        // Branch-free (vectorises): keeps normal numbers and non-finite values; zeros and
+        // subnormals become +0.
         *v = if v.abs() < f64::MIN_POSITIVE { 0.0 } else { *v };
     }
 }

@@ -9,7 +9,7 @@
 //! component of their side, pylon elements to [`Component::PylonRight`]/[`Component::PylonLeft`].
 
 use super::config::{BeamConfig, MassComponent, PylonConfig, StructureConfig};
-use super::fe::{BeamElement, FeModel, NodeMass, Section};
+use super::fe::{element_frame, BeamElement, FeModel, NodeMass, Section};
 use super::Component;
 use crate::error::AircraftError;
 
@@ -50,6 +50,9 @@ fn pylon_section(p: &PylonConfig) -> Section {
 }
 
 /// Distance squared in the y–z plane (the streamwise section of a lifting surface).
+/// How far (m, spanwise) a pylon's wing node may lie from its engine's station.
+const PYLON_STATION_TOL_M: f64 = 0.01;
+
 fn dist2_yz(a: [f64; 3], b: [f64; 3]) -> f64 {
     (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
 }
@@ -129,7 +132,7 @@ impl Airframe {
 
         // Pylons: wing node in the engine's streamwise section → engine node.
         let n_beam_nodes = fe.nodes.len();
-        for p in &cfg.pylons {
+        for (ip, p) in cfg.pylons.iter().enumerate() {
             for (wing, pylon, place) in [
                 (Component::WingRight, Component::PylonRight, p.engine_node_m),
                 (
@@ -146,11 +149,39 @@ impl Airframe {
                     .ok_or_else(|| {
                         AircraftError::Structure(format!("pylon `{}`: no wing node", p.name))
                     })?;
+                let field = |f: &str| format!("structure.pylons[{ip}].{f}");
+                // the pylon hangs from a wing node at the engine's own spanwise station
+                let (y_root, y_engine) = (fe.nodes[root][1], place[1]);
+                if (y_root - y_engine).abs() > PYLON_STATION_TOL_M {
+                    return Err(AircraftError::range(
+                        field("engine_node_m"),
+                        format!("y = {:.3} m", y_engine.abs()),
+                        format!(
+                            "the y of a wing node within {PYLON_STATION_TOL_M} m (nearest: {:.3} m)",
+                            y_root.abs()
+                        ),
+                    ));
+                }
                 let flap = if wing == Component::WingLeft {
                     mirror(p.flap_axis)
                 } else {
                     p.flap_axis
                 };
+                let offset: f64 = (0..3).map(|k| (place[k] - fe.nodes[root][k]).powi(2)).sum();
+                if offset.is_nan() || offset <= 0.0 {
+                    return Err(AircraftError::range(
+                        field("engine_node_m"),
+                        "the wing node itself",
+                        "a point off the wing (a pylon of non-zero length)",
+                    ));
+                }
+                if element_frame(fe.nodes[root], place, flap).is_err() {
+                    return Err(AircraftError::range(
+                        field("flap_axis"),
+                        format!("{:?}", p.flap_axis),
+                        "a direction not along the pylon",
+                    ));
+                }
                 fe.nodes.push(place);
                 node_component.push(wing);
                 fe.elements.push(BeamElement {

@@ -41,7 +41,8 @@ pub enum Component {
 }
 
 impl Component {
-    /// All components, in node order (the pylons' engine nodes come last).
+    /// All components: the beams in node order, then the pylon elements (whose engine nodes
+    /// belong to the wing halves).
     pub const ALL: [Component; 8] = [
         Component::Fuselage,
         Component::WingRight,
