@@ -25,7 +25,7 @@ use crate::dynamics::gust::GustField;
 use crate::dynamics::modal::ModalDynamics;
 use crate::dynamics::quaternion;
 use crate::dynamics::rigid::{cross, dot, RigidBody, G0};
-use crate::dynamics::shapes::ElementShapes;
+use crate::dynamics::shapes::{ElementShapes, Kernel};
 use crate::dynamics::StateLayout;
 use crate::error::AircraftError;
 use crate::propulsion::Propulsion;
@@ -584,6 +584,40 @@ impl FlexibleAircraft {
             return;
         }
         self.derivatives_impl::<G, 4>(t, x, u, gust, dx);
+    }
+
+    /// [`Self::derivatives`] on one vector path, for tests that compare the paths:
+    /// `Kernel::Avx512` (512-bit code, strips in blocks of 8, AVX-512F mode-shape products),
+    /// `Kernel::Avx2Fma` (256-bit, blocks of 4, AVX2/FMA products) or `Kernel::Portable`
+    /// (blocks of 4, portable products; the strip kernel's own AVX2 rates and load resultant
+    /// still run where the processor has AVX2). Returns `false`, leaving `dx`, if the
+    /// processor lacks `path`.
+    #[doc(hidden)]
+    pub fn derivatives_on<G: GustField + ?Sized>(
+        &mut self,
+        path: Kernel,
+        t: f64,
+        x: &[f64],
+        u: &Controls,
+        gust: &G,
+        dx: &mut [f64],
+    ) -> bool {
+        if !path.is_available() {
+            return false;
+        }
+        let chosen = self.shapes.kernel();
+        self.shapes.set_kernel(path);
+        match path {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX-512F is available (`is_available` above).
+            Kernel::Avx512 => unsafe { self.derivatives_avx512(t, x, u, gust, dx) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX2 (and FMA) are available (`is_available` above).
+            Kernel::Avx2Fma => unsafe { self.derivatives_avx2(t, x, u, gust, dx) },
+            _ => self.derivatives_impl::<G, 4>(t, x, u, gust, dx),
+        }
+        self.shapes.set_kernel(chosen);
+        true
     }
 
     /// [`Self::derivatives`] compiled for AVX-512F.

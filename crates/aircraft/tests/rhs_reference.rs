@@ -15,6 +15,7 @@ use aircraft::aero::strip::control_increments;
 use aircraft::aero::{ElementData, ElementKind, Side, StripKinematics, StripLoads, SurfaceKind};
 use aircraft::dynamics::gust::{GustField, OneMinusCosine, PathLine};
 use aircraft::dynamics::quaternion;
+use aircraft::dynamics::shapes::Kernel;
 use aircraft::model::{Controls, FlexibleAircraft, ModelOptions};
 use aircraft::AircraftConfig;
 
@@ -278,6 +279,26 @@ fn fast_rhs_matches_the_element_by_element_equations() {
             "aero states {e_aero:e}, aero force {e_force:e}, modal accelerations {e_modal:e}"
         );
         assert!(e_aero < 1e-11 && e_force < 1e-11 && e_modal < 1e-11);
+    }
+    // Every vector path this processor has, end to end: each against the reference, and the
+    // AVX-512 and AVX2 paths bit for bit (same operations in the same order).
+    let mut by_path = Vec::new();
+    for path in [Kernel::Avx512, Kernel::Avx2Fma, Kernel::Portable] {
+        let mut d = vec![0.0; l.len];
+        if m.derivatives_on(path, 0.0, &x, &u, &gust, &mut d) {
+            let e = rel_err(&d[l.aero..l.aero + l.n_aero], &dxa_ref)
+                .max(rel_err(&d[l.eta_dot..l.eta_dot + l.n_modes], &eta_dd_ref));
+            assert!(e < 1e-11, "{path:?}: {e:e}");
+            by_path.push((path, d));
+        }
+    }
+    eprintln!(
+        "paths run: {:?}",
+        by_path.iter().map(|p| p.0).collect::<Vec<_>>()
+    );
+    if let [(Kernel::Avx512, a), (Kernel::Avx2Fma, b), ..] = &by_path[..] {
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(a), bits(b), "AVX-512 and AVX2 right-hand sides differ");
     }
     // The gust and the controls really act (the comparison is not between zeros).
     let (dxa_calm, f_calm, _) = reference(&m, &x, &u, &aircraft::dynamics::gust::NoGust);

@@ -111,6 +111,16 @@ impl ElementShapes {
         }
     }
 
+    /// The kernel the products use.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Use `kernel` for the products (the portable loops where the processor lacks it).
+    pub fn set_kernel(&mut self, kernel: Kernel) {
+        self.kernel = kernel;
+    }
+
     /// Number of lanes rounded up to whole chunks: the length of every lane vector passed in.
     pub fn padded_lanes(&self) -> usize {
         self.n_lanes.div_ceil(LANES) * LANES
