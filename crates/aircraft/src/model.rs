@@ -554,7 +554,7 @@ impl FlexibleAircraft {
     /// Right-hand side `ẋ = f(t, x, u, gust)` into `dx` (no allocation). The forces, moments
     /// and accelerations of this evaluation are kept in [`FlexibleAircraft::last`].
     ///
-    /// On x86-64 processors with AVX-512F (else AVX2) the same code runs compiled for 512-bit
+    /// On x86-64 processors with AVX-512F (else AVX2 and FMA) the same code runs compiled for 512-bit
     /// (256-bit) vectors, the lifting strips in blocks of 8 (4), selected at run time; the
     /// operations and their order are the same, so are the results, except for the fused
     /// multiply–adds of the mode-shape products (see [`ElementShapes`]), which are the same in
@@ -569,21 +569,7 @@ impl FlexibleAircraft {
         gust: &G,
         dx: &mut [f64],
     ) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor supports AVX-512F (checked just above), the only requirement
-            // of calling a function compiled with `target_feature(enable = "avx512f")`.
-            unsafe { self.derivatives_avx512(t, x, u, gust, dx) };
-            return;
-        }
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2 (checked just above), the only requirement of
-            // calling a function compiled with `target_feature(enable = "avx2")`.
-            unsafe { self.derivatives_avx2(t, x, u, gust, dx) };
-            return;
-        }
-        self.derivatives_impl::<G, 4>(t, x, u, gust, dx);
+        self.derivatives_path(self.shapes.kernel(), t, x, u, gust, dx);
     }
 
     /// [`Self::derivatives`] on one vector path, for tests that compare the paths:
@@ -607,17 +593,38 @@ impl FlexibleAircraft {
         }
         let chosen = self.shapes.kernel();
         self.shapes.set_kernel(path);
-        match path {
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: AVX-512F is available (`is_available` above).
-            Kernel::Avx512 => unsafe { self.derivatives_avx512(t, x, u, gust, dx) },
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: AVX2 (and FMA) are available (`is_available` above).
-            Kernel::Avx2Fma => unsafe { self.derivatives_avx2(t, x, u, gust, dx) },
-            _ => self.derivatives_impl::<G, 4>(t, x, u, gust, dx),
-        }
+        self.derivatives_path(path, t, x, u, gust, dx);
         self.shapes.set_kernel(chosen);
         true
+    }
+
+    /// The right-hand side compiled for `path` (the portable code if the processor lacks it);
+    /// the mode-shape products use the kernel held by `self.shapes`.
+    #[inline(always)]
+    fn derivatives_path<G: GustField + ?Sized>(
+        &mut self,
+        path: Kernel,
+        t: f64,
+        x: &[f64],
+        u: &Controls,
+        gust: &G,
+        dx: &mut [f64],
+    ) {
+        match path {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX-512F is available (the guard), the only requirement of calling a
+            // function compiled with `target_feature(enable = "avx512f")`.
+            Kernel::Avx512 if path.is_available() => unsafe {
+                self.derivatives_avx512(t, x, u, gust, dx)
+            },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: AVX2 (and FMA) are available (the guard), the only requirement of
+            // calling a function compiled with `target_feature(enable = "avx2")`.
+            Kernel::Avx2Fma if path.is_available() => unsafe {
+                self.derivatives_avx2(t, x, u, gust, dx)
+            },
+            _ => self.derivatives_impl::<G, 4>(t, x, u, gust, dx),
+        }
     }
 
     /// [`Self::derivatives`] compiled for AVX-512F.

@@ -4,7 +4,8 @@
 //! the public model data: elastic kinematics `Σ φᵢ ηᵢ`, gust at each element's own position,
 //! lifting-strip formulas with the C library's `atan2`, bodies, downwash lag, thrust, and the
 //! generalised forces `Qᵢ = Σ uᵢ·F + θᵢ·M`. A deformed, rotating, side-slipping aircraft inside a
-//! gust with several control channels deflected; agreement to rounding (1e-11 relative).
+//! gust with several control channels deflected; agreement to rounding (measured 2–6e-16
+//! relative, asserted below 1e-13).
 
 use aircraft::aero::bodies::{eval_body, eval_nacelle};
 use aircraft::aero::downwash::{delay_rates, N_DELAY_STATES};
@@ -278,7 +279,7 @@ fn fast_rhs_matches_the_element_by_element_equations() {
         eprintln!(
             "aero states {e_aero:e}, aero force {e_force:e}, modal accelerations {e_modal:e}"
         );
-        assert!(e_aero < 1e-11 && e_force < 1e-11 && e_modal < 1e-11);
+        assert!(e_aero < 1e-13 && e_force < 1e-13 && e_modal < 1e-13);
     }
     // Every vector path this processor has, end to end: each against the reference, and the
     // AVX-512 and AVX2 paths bit for bit (same operations in the same order).
@@ -288,7 +289,7 @@ fn fast_rhs_matches_the_element_by_element_equations() {
         if m.derivatives_on(path, 0.0, &x, &u, &gust, &mut d) {
             let e = rel_err(&d[l.aero..l.aero + l.n_aero], &dxa_ref)
                 .max(rel_err(&d[l.eta_dot..l.eta_dot + l.n_modes], &eta_dd_ref));
-            assert!(e < 1e-11, "{path:?}: {e:e}");
+            assert!(e < 1e-13, "{path:?}: {e:e}");
             by_path.push((path, d));
         }
     }

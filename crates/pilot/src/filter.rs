@@ -201,6 +201,7 @@ mod tests {
         let (pitch, roll) = pilots();
         for (p, dt) in [(pitch, 0.01), (roll, 0.01), (pitch, 0.05)] {
             let (a, b, _) = zoh(&p, dt);
+            let b_max = b.amax();
             let mut outside = 0.0f64;
             for i in 0..AXIS_STATES {
                 let (lo, hi) = A_ROW_COLUMNS[i];
@@ -209,7 +210,7 @@ mod tests {
                 }
                 let (lo, hi) = B_ROW_INPUTS[i];
                 for j in (0..3).filter(|j| !(lo..hi).contains(j)) {
-                    outside = outside.max(b[(i, j)].abs() / b.amax());
+                    outside = outside.max(b[(i, j)].abs() / b_max);
                 }
             }
             // e^(A dt) has entries of order 1; what lies outside the pattern is Padé rounding
