@@ -376,15 +376,15 @@ pub fn execute(args: &Args, inputs_text: &str, file: &str) -> CliResult<serde_js
     let mut sample = |sim: &mut Simulation, u: &Controls, rec: &mut LoadsRecovery| {
         let o = sim.outputs(u, gust_field);
         let mut row = Vec::with_capacity(state_header.len());
-        row.push(sim.t);
+        row.push(sim.t());
         row.extend_from_slice(&o.to_row()[..13]);
-        row.extend_from_slice(&sim.x[..n_state_cols]);
+        row.extend_from_slice(&sim.x()[..n_state_cols]);
         row.extend(u.to_vec(ne));
         state_rows.push(row);
         let dx = sim.derivatives(u, gust_field).to_vec();
-        rec.force_summation(&sim.model, &sim.x, &dx, &mut fs);
+        rec.force_summation(&sim.model, sim.x(), &dx, &mut fs);
         let mut lr = Vec::with_capacity(1 + 3 * n_st);
-        lr.push(sim.t);
+        lr.push(sim.t());
         for s in &fs {
             lr.extend([s.shear_n, s.bending_nm, s.torsion_nm]);
         }

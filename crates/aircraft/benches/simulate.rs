@@ -60,7 +60,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut s = sim0.clone();
             run_60s(&mut s, &u0, &gust);
-            s.x[0]
+            s.x()[0]
         })
     });
     g.finish();

@@ -414,6 +414,17 @@ impl FlexibleAircraft {
             .map(|a| a.fastest_time_constant_s(tas_m_s))
     }
 
+    /// Diagonal of the aerodynamic states' Jacobian at the last [`Self::derivatives`] call into
+    /// `d` (state length, zero outside the aerodynamic states), see
+    /// [`crate::aero::AeroModel::decay_rates`].
+    pub fn decay_rates(&self, d: &mut [f64]) {
+        d.fill(0.0);
+        if let Some(a) = &self.aero {
+            let l = self.layout;
+            a.decay_rates(&self.work, &mut d[l.aero..l.aero + l.n_aero]);
+        }
+    }
+
     /// Per-element kinematics of state `x` at time `t` into the aerodynamic work arrays: rigid
     /// `v + ω × (r − r_cg)` plus elastic rate `Σ uᵢη̇ᵢ`, elastic rotation `Σ θᵢηᵢ`, angular
     /// velocity `ω + Σ θᵢη̇ᵢ`, and the gust at the element's own NED position (gust

@@ -41,16 +41,16 @@ fn free_structure_conserves_energy_over_10_s() {
     for _ in 0..(10.0 / dt).round() as usize {
         sim.step(&u, &NoGust).unwrap();
     }
-    assert!((sim.t - 10.0).abs() < 1e-9);
-    let e = sim.model.mechanical_energy(&sim.x);
+    assert!((sim.t() - 10.0).abs() < 1e-9);
+    let e = sim.model.mechanical_energy(sim.x());
     let rel = (e - e0) / e0;
     eprintln!("dt {dt} s: relative energy change over 10 s {rel:e}");
     assert!(rel.abs() < 1e-6, "relative energy change {rel:e}");
     // Mean axes: no exchange between rigid and elastic energy either.
-    let em = sim.model.modal.energy(&l, &sim.x);
+    let em = sim.model.modal.energy(&l, sim.x());
     assert!(((em - e_modal0) / e_modal0).abs() < 1e-6);
     // Non-trivial motion: the modes oscillated.
-    assert!((sim.x[l.eta] - x0_eta(&sim)).abs() > 1e-3);
+    assert!((sim.x()[l.eta] - x0_eta(&sim)).abs() > 1e-3);
 }
 
 fn x0_eta(sim: &Simulation) -> f64 {
@@ -70,7 +70,7 @@ fn runaway_state_stops_with_error_naming_time_and_state() {
         if let Err(e) = sim.step(&u, &NoGust) {
             break e;
         }
-        assert!(sim.t < 100.0);
+        assert!(sim.t() < 100.0);
     };
     let msg = err.to_string();
     assert!(msg.contains("pD_m"), "{msg}");

@@ -131,14 +131,14 @@ fn symmetric_elevator_input_gives_symmetric_loads() {
     let root = rec.root(Component::WingRight).unwrap();
     let b0 = {
         let dx = sim.derivatives(&u, &NoGust).to_vec();
-        rec.force_summation(&sim.model, &sim.x, &dx, &mut fs);
+        rec.force_summation(&sim.model, sim.x(), &dx, &mut fs);
         fs[root].bending_nm
     };
     let mut changed = 0.0f64;
     for _ in 0..400 {
         sim.step(&u, &NoGust).unwrap();
         let dx = sim.derivatives(&u, &NoGust).to_vec();
-        rec.force_summation(&sim.model, &sim.x, &dx, &mut fs);
+        rec.force_summation(&sim.model, sim.x(), &dx, &mut fs);
         for &(a, b) in &pairs {
             let scale = fs[a].bending_nm.abs().max(1e3);
             assert!((fs[a].bending_nm - fs[b].bending_nm).abs() < 1e-8 * scale);

@@ -67,6 +67,16 @@ pub fn delay_rates(tau_s: f64, u: f64, x: &[f64], dx: &mut [f64]) -> f64 {
     y
 }
 
+/// Diagonal of the delay line's Jacobian `∂ξ̇ⱼ/∂ξⱼ` for a delay of `tau_s` into `d`
+/// ([`N_DELAY_STATES`] entries): `0` for each `ξ₁`, `−6N/τ` for each `ξ₂`.
+pub fn delay_decay_rates(tau_s: f64, d: &mut [f64]) {
+    let it = N_PADE_SECTIONS as f64 / tau_s;
+    for k in 0..N_PADE_SECTIONS {
+        d[2 * k] = 0.0;
+        d[2 * k + 1] = -6.0 * it;
+    }
+}
+
 /// Output of the delay without computing rates.
 #[inline]
 pub fn delay_output(u: f64, x: &[f64]) -> f64 {

@@ -498,6 +498,23 @@ impl LiftingTable {
         }
     }
 
+    /// Diagonal of the indicial rates' Jacobian of every strip into `d` (its states):
+    /// `∂ẋᵢ/∂xᵢ = −(λᵢ/V) V_p` at the section speeds `V_p` of the last [`Self::inputs`] pass.
+    pub fn decay_rates(&self, w: &AeroWork, d: &mut [f64]) {
+        const NS: usize = N_SECTION_STATES;
+        for ((dk, row), &vp) in d
+            .as_chunks_mut::<NS>()
+            .0
+            .iter_mut()
+            .zip(&self.rate_rows)
+            .zip(&w.vp)
+        {
+            for (di, &lam) in dk.iter_mut().zip(&row.lam_per_v) {
+                *di = -lam * vp;
+            }
+        }
+    }
+
     /// Set the indicial states of strips `range` in `x` to their equilibrium for the inputs of
     /// the last [`Self::inputs`] pass, then run [`Self::rates`] on them (for `w.cl`).
     pub fn equilibrium(&self, range: Range<usize>, x: &mut [f64], w: &mut AeroWork) {

@@ -18,8 +18,8 @@
 use super::bodies::{ring_wing_lift_slope, BodyData, NacelleData};
 use super::config::{AeroConfig, SurfaceKind, CONTROL_CHANNELS};
 use super::downwash::{
-    datcom_deps_dalpha, delay_equilibrium, delay_fastest_rate, delay_output, delay_rates,
-    N_DELAY_STATES,
+    datcom_deps_dalpha, delay_decay_rates, delay_equilibrium, delay_fastest_rate, delay_output,
+    delay_rates, N_DELAY_STATES,
 };
 use super::indicial::{SectionIndicial, TwoTerm, N_SECTION_STATES};
 use super::kernel::{AeroWork, BodyTable, LiftingRow, LiftingTable};
@@ -513,6 +513,19 @@ impl AeroModel {
             }
         }
         t
+    }
+
+    /// Diagonal of the aerodynamic states' Jacobian `∂ẋᵢ/∂xᵢ` (1/s) at the last evaluation in
+    /// `w` into `d` ([`Self::n_states`] entries): the strips' indicial lags and the downwash
+    /// delay lines, for integrating-factor methods.
+    pub fn decay_rates(&self, w: &AeroWork, d: &mut [f64]) {
+        self.lifting.decay_rates(w, d);
+        for (j, line) in self.downwash.iter().enumerate() {
+            if let Some(o) = line.state_offset {
+                let v = w.airspeed[self.wing_root[j]];
+                delay_decay_rates(line.tail_arm_m / v, &mut d[o..o + N_DELAY_STATES]);
+            }
+        }
     }
 
     /// Work arrays for [`Self::evaluate_work`] and [`Self::equilibrium_work`].

@@ -68,6 +68,12 @@ pub trait OdeSystem {
     fn state_name(&self, i: usize) -> String {
         format!("x{i}")
     }
+    /// Diagonal linear part near the state of the last [`Self::rhs`] call, for integrating-factor
+    /// methods: `d[i]` such that `∂fᵢ/∂xᵢ ≈ dᵢ` for the fast linear lags (zero for states
+    /// without one, the default).
+    fn decay_rates(&self, d: &mut [f64]) {
+        d.fill(0.0);
+    }
 }
 
 /// One oscillator pair with its precomputed propagators `E(h/2)` and `E(h)`.
@@ -165,10 +171,35 @@ impl Rk4 {
         t: f64,
         x: &mut [f64],
     ) -> Result<(), AircraftError> {
+        sys.rhs(t, x, &mut self.k1);
+        self.advance(sys, t, x)
+    }
+
+    /// [`Self::step`] with `f(t, x)` already evaluated (`f0`), as a multistep method's starter
+    /// has it: three more evaluations instead of four.
+    #[inline(always)]
+    pub fn step_from<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &mut [f64],
+        f0: &[f64],
+    ) -> Result<(), AircraftError> {
+        self.k1.copy_from_slice(f0);
+        self.advance(sys, t, x)
+    }
+
+    /// The step from `t` with `self.k1 = f(t, x)`.
+    #[inline(always)]
+    fn advance<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &mut [f64],
+    ) -> Result<(), AircraftError> {
         let h = self.dt;
         let pairs = &self.pairs[..];
         // K₁ at xₙ.
-        sys.rhs(t, x, &mut self.k1);
         Self::remove_linear(pairs, x, &mut self.k1);
         // K₂ at E(h/2)(xₙ + h/2 K₁).
         for ((t, &xi), &k) in self.tmp.iter_mut().zip(x.iter()).zip(&self.k1) {
@@ -205,15 +236,26 @@ impl Rk4 {
         for ((xi, &k2), &k4) in x.iter_mut().zip(&self.k2).zip(&self.k4) {
             *xi += h / 3.0 * k2 + h / 6.0 * k4;
         }
-        sys.project(x);
-        if let Some((i, value, reason)) = sys.check(x) {
-            return Err(AircraftError::Diverged {
-                time_s: t + h,
-                state: sys.state_name(i),
-                value,
-                reason: reason.to_string(),
-            });
-        }
-        Ok(())
+        finish_step(sys, t + h, x)
     }
+}
+
+/// Project the new state `x` at `t_end` ([`OdeSystem::project`]) and check it: divergence
+/// becomes [`AircraftError::Diverged`] naming `t_end` and the state.
+#[inline(always)]
+pub(super) fn finish_step<S: OdeSystem>(
+    sys: &S,
+    t_end: f64,
+    x: &mut [f64],
+) -> Result<(), AircraftError> {
+    sys.project(x);
+    if let Some((i, value, reason)) = sys.check(x) {
+        return Err(AircraftError::Diverged {
+            time_s: t_end,
+            state: sys.state_name(i),
+            value,
+            reason: reason.to_string(),
+        });
+    }
+    Ok(())
 }

@@ -13,6 +13,7 @@
 //!   kinematics and generalised forces as matrix–vector products);
 //! * [`simulation`] — the simulation API (step with controls and gust; outputs).
 
+pub mod adams;
 pub mod gust;
 pub mod integrator;
 pub mod modal;

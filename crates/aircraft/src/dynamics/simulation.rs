@@ -6,6 +6,7 @@
 //! most 5 ms and, with aerodynamics, at most 0.6 of the fastest aerodynamic time constant
 //! ([`default_step`]), so RK4 resolves the fastest (non-circulatory) lag to 0.1 %.
 
+use super::adams::Ab4;
 use super::gust::GustField;
 use super::integrator::{OdeSystem, Rk4};
 use super::quaternion;
@@ -25,6 +26,20 @@ pub fn default_step(model: &FlexibleAircraft, tas_m_s: f64) -> f64 {
         Some(tau) if tau > 0.0 => MAX_STEP_S.min(0.6 * tau),
         _ => MAX_STEP_S,
     }
+}
+
+/// Relative change of speed `|v|` since the multistep method's start that restarts it (its
+/// frozen lag rates scale with the speed).
+pub const SPEED_RESTART: f64 = 0.1;
+
+/// Change of a control surface (rad) or throttle in one step that restarts the multistep method:
+/// a step input, not the step-to-step change of a smooth command.
+pub const CONTROL_JUMP: f64 = 1e-3;
+
+/// Whether the controls jump between two steps (see [`CONTROL_JUMP`]).
+fn control_jump(a: &Controls, b: &Controls) -> bool {
+    let far = |p: &[f64], q: &[f64]| p.iter().zip(q).any(|(x, y)| (x - y).abs() > CONTROL_JUMP);
+    far(&a.surfaces_rad, &b.surfaces_rad) || far(&a.throttle, &b.throttle)
 }
 
 /// Set every state of magnitude below the smallest normal `f64` (`2.2e−308`) to zero, after
@@ -72,6 +87,9 @@ impl<G: GustField + ?Sized> OdeSystem for ModelSystem<'_, G> {
     }
     fn state_name(&self, i: usize) -> String {
         self.model.state_name(i)
+    }
+    fn decay_rates(&self, d: &mut [f64]) {
+        self.model.decay_rates(d);
     }
 }
 
@@ -200,16 +218,39 @@ impl FlexibleAircraft {
     }
 }
 
+/// Time-stepping method of a [`Simulation`]; both are fourth order and integrate the modal
+/// oscillators exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Lawson–Adams–Bashforth 4 ([`Ab4`]): one right-hand side per step, the indicial lags also
+    /// integrated exactly; restarted by RK4 after control jumps.
+    #[default]
+    Ab4,
+    /// Lawson RK4 ([`Rk4`]): four right-hand sides per step.
+    Rk4,
+}
+
+#[derive(Debug, Clone)]
+enum Stepper {
+    Ab4(Box<Ab4>),
+    Rk4(Rk4),
+}
+
 /// A running simulation: the model, its state and time, and the integrator.
 #[derive(Debug, Clone)]
 pub struct Simulation {
     /// The model.
     pub model: FlexibleAircraft,
-    /// Current state.
-    pub x: Vec<f64>,
+    /// Current state ([`Self::x`]; changed only by stepping or [`Self::set_state`], so that the
+    /// multistep method's history stays the history of this state).
+    x: Vec<f64>,
     /// Current time (s).
-    pub t: f64,
-    rk: Rk4,
+    t: f64,
+    stepper: Stepper,
+    /// Controls of the last step and the speed `|v|` the multistep method's lag rates were
+    /// frozen at.
+    last_u: Option<Controls>,
+    v_ref: f64,
     dx: Vec<f64>,
 }
 
@@ -227,19 +268,70 @@ impl Simulation {
             )));
         }
         let n = x0.len();
-        let rk = Rk4::new(n, dt).with_oscillators(&model.modal.oscillators(&model.layout));
+        let osc = model.modal.oscillators(&model.layout);
         Ok(Self {
             model,
             x: x0,
             t: 0.0,
-            rk,
+            stepper: Stepper::Ab4(Box::new(Ab4::new(n, dt, &osc))),
+            last_u: None,
+            v_ref: 0.0,
             dx: vec![0.0; n],
         })
     }
 
+    /// Current state.
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// Current time (s).
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Continue from state `x` at time `t` (s); the multistep method starts afresh.
+    pub fn set_state(&mut self, t: f64, x: &[f64]) -> Result<(), AircraftError> {
+        if x.len() != self.x.len() {
+            return Err(AircraftError::Model(format!(
+                "state has {} values, the model {}",
+                x.len(),
+                self.x.len()
+            )));
+        }
+        self.x.copy_from_slice(x);
+        self.t = t;
+        if let Stepper::Ab4(ab) = &mut self.stepper {
+            ab.restart_with_new_rates();
+        }
+        Ok(())
+    }
+
+    /// The same simulation stepped by `method`.
+    pub fn with_method(mut self, method: Method) -> Self {
+        let (n, dt) = (self.x.len(), self.dt());
+        let osc = self.model.modal.oscillators(&self.model.layout);
+        self.stepper = match method {
+            Method::Ab4 => Stepper::Ab4(Box::new(Ab4::new(n, dt, &osc))),
+            Method::Rk4 => Stepper::Rk4(Rk4::new(n, dt).with_oscillators(&osc)),
+        };
+        self
+    }
+
+    /// The time-stepping method.
+    pub fn method(&self) -> Method {
+        match self.stepper {
+            Stepper::Ab4(_) => Method::Ab4,
+            Stepper::Rk4(_) => Method::Rk4,
+        }
+    }
+
     /// Integration step (s).
     pub fn dt(&self) -> f64 {
-        self.rk.dt
+        match &self.stepper {
+            Stepper::Ab4(a) => a.dt,
+            Stepper::Rk4(r) => r.dt,
+        }
     }
 
     /// Advance one step with controls `u` held over it. Divergence stops with
@@ -275,13 +367,35 @@ impl Simulation {
         u: &Controls,
         gust: &G,
     ) -> Result<(), AircraftError> {
+        let l = self.model.layout;
+        let v = &self.x[l.vel..l.vel + 3];
+        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        let jump = self.last_u.is_some_and(|p| control_jump(&p, u));
         let mut sys = ModelSystem {
             model: &mut self.model,
             controls: *u,
             gust,
         };
-        self.rk.step(&mut sys, self.t, &mut self.x)?;
-        self.t += self.rk.dt;
+        let dt = match &mut self.stepper {
+            Stepper::Rk4(rk) => {
+                rk.step(&mut sys, self.t, &mut self.x)?;
+                rk.dt
+            }
+            Stepper::Ab4(ab) => {
+                if (speed - self.v_ref).abs() > SPEED_RESTART * self.v_ref {
+                    ab.restart_with_new_rates();
+                } else if jump {
+                    ab.restart();
+                }
+                if ab.is_restarting() == Some(true) {
+                    self.v_ref = speed;
+                }
+                ab.step(&mut sys, self.t, &mut self.x)?;
+                ab.dt
+            }
+        };
+        self.last_u = Some(*u);
+        self.t += dt;
         Ok(())
     }
 

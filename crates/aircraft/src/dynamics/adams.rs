@@ -1,0 +1,249 @@
+//! Fixed-step fourth-order exponential Adams–Bashforth: one evaluation of the right-hand side per
+//! step, against four for RK4 (Cox & Matthews, J. Comput. Phys. 176, 2002, "ETD4" multistep form;
+//! Hochbruck & Ostermann, "Exponential multistep methods of Adams-type", BIT 51, 2011; Hairer,
+//! Nørsett & Wanner, *Solving ODEs I*, §III.1 for the classical method).
+//!
+//! Write `ẋ = L x + N(t, x)` with `L` the part integrated exactly: the structural oscillator pairs
+//! `ÿᵢ + 2ζᵢωᵢẏᵢ + ωᵢ²yᵢ` (as in [`super::integrator`]) and a diagonal `dⱼ xⱼ` for every other
+//! state with a fast linear lag ([`OdeSystem::decay_rates`]: the indicial lags of the strips,
+//! whose rates `λV` set the step, and the downwash delay lines). With `pₙ(t)` the cubic through
+//! `Nₙ₋ⱼ = N(tₙ₋ⱼ, xₙ₋ⱼ)`, `j = 0..3`, one step is the variation-of-constants formula with `N`
+//! replaced by `pₙ`:
+//!
+//! ```text
+//! xₙ₊₁ = e^{hL} xₙ + Σⱼ Wⱼ Nₙ₋ⱼ,   Wⱼ = ∫₀ʰ e^{(h−s)L} ℓⱼ(s) ds,   ℓⱼ(s) = Π_{m≠j} (s + mh)/((m − j)h)
+//! ```
+//!
+//! For `L = 0` the weights are the classical Adams–Bashforth `h·(55, −59, 37, −9)/24` (order 4,
+//! local error `251/720 h⁵ N⁽⁴⁾`); for the lags and oscillators the formula is exact whenever `N` is
+//! a cubic in time, so the error no longer grows with `hλ` as it does for the Lawson
+//! (integrating-factor) form. The weights are computed once per (re)start by 8-point
+//! Gauss–Legendre quadrature (exact to rounding for these entire integrands at `|hλ| ≲ 3`).
+//! The explicit part only carries the coupling `N` (aerodynamic and thrust forces, the lags'
+//! inputs).
+//!
+//! `L`'s lag rates are frozen when the method starts (and when the caller asks, see
+//! [`Ab4::restart`]); their change with airspeed is part of `N`. The first three steps after a
+//! (re)start are taken by the fourth-order Lawson RK4 of [`super::integrator`] reusing
+//! `f(tₙ, xₙ)`, which fills the history. A caller that changes the state between steps must
+//! restart the method ([`super::simulation::Simulation::set_state`] does).
+
+#![allow(clippy::needless_range_loop)] // index loops over several equal-length vectors
+
+use super::integrator::{finish_step, OdeSystem, Oscillator, Rk4};
+use crate::error::AircraftError;
+use nalgebra::{Matrix2, Vector2};
+
+/// 8-point Gauss–Legendre nodes (positive half, on [−1, 1]) and weights (Abramowitz & Stegun,
+/// Table 25.4).
+const GAUSS_8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+];
+
+/// `Wⱼ = ∫₀ʰ e^{(h−s)L} ℓⱼ(s) ds`, `j = 0..3`, by 8-point Gauss–Legendre quadrature, for any
+/// `L` whose propagator `e^{τL}` is `prop(τ)` (scalar or matrix).
+fn weights<T>(h: f64, prop: impl Fn(f64) -> T) -> [T; 4]
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
+{
+    let nodes = GAUSS_8
+        .iter()
+        .flat_map(|&(x, w)| [(-x, w), (x, w)])
+        .map(|(x, w)| (0.5 * h * (1.0 + x), 0.5 * h * w));
+    let mut out: Option<[T; 4]> = None;
+    for (s, wq) in nodes {
+        let e = prop(h - s);
+        let term: [T; 4] = std::array::from_fn(|j| {
+            let mut l = 1.0;
+            for m in 0..4 {
+                if m != j {
+                    l *= (s + m as f64 * h) / ((m as f64 - j as f64) * h);
+                }
+            }
+            e * (l * wq)
+        });
+        out = Some(match out {
+            None => term,
+            Some(o) => std::array::from_fn(|j| o[j] + term[j]),
+        });
+    }
+    out.expect("eight nodes")
+}
+
+/// One oscillator pair with `L`, `e^{hL}` and the weights `Wⱼ`.
+#[derive(Debug, Clone, Copy)]
+struct Pair {
+    pos: usize,
+    vel: usize,
+    l: Matrix2<f64>,
+    e: Matrix2<f64>,
+    w: [Matrix2<f64>; 4],
+}
+
+/// Exponential Adams–Bashforth 4 with an RK4 starter (see the module docs). Scratch space is
+/// allocated once; a step does not allocate.
+#[derive(Debug, Clone)]
+pub struct Ab4 {
+    /// Step (s).
+    pub dt: f64,
+    pairs: Vec<Pair>,
+    /// Diagonal rates `dᵢ` (1/s, zero outside the lags and on the oscillator pairs).
+    decay: Vec<f64>,
+    /// `e^{h dᵢ}`.
+    e: Vec<f64>,
+    /// The weights `Wⱼ` of the diagonal states.
+    w: [Vec<f64>; 4],
+    /// `N` at the last four steps, newest at `hist[head]`.
+    hist: [Vec<f64>; 4],
+    head: usize,
+    /// Valid history entries (0 after a restart).
+    filled: usize,
+    /// Take the lag rates anew at the next step.
+    refreeze: bool,
+    /// `f(tₙ, xₙ)`.
+    f: Vec<f64>,
+    /// New values of the oscillator pairs during an update.
+    pair_new: Vec<[f64; 2]>,
+    starter: Rk4,
+}
+
+impl Ab4 {
+    /// The method for `n` states with step `dt` (s), the oscillator pairs `osc` integrated
+    /// exactly.
+    pub fn new(n: usize, dt: f64, osc: &[Oscillator]) -> Self {
+        let pairs = osc
+            .iter()
+            .map(|o| {
+                let l = o.matrix();
+                Pair {
+                    pos: o.pos,
+                    vel: o.vel,
+                    l,
+                    e: (l * dt).exp(),
+                    w: weights(dt, |tau| (l * tau).exp()),
+                }
+            })
+            .collect();
+        Self {
+            dt,
+            pairs,
+            decay: vec![0.0; n],
+            e: vec![1.0; n],
+            w: std::array::from_fn(|_| vec![0.0; n]),
+            hist: std::array::from_fn(|_| vec![0.0; n]),
+            head: 0,
+            filled: 0,
+            refreeze: true,
+            f: vec![0.0; n],
+            pair_new: vec![[0.0; 2]; osc.len()],
+            starter: Rk4::new(n, dt).with_oscillators(osc),
+        }
+    }
+
+    /// Forget the history (after a jump of the inputs): the next three steps are RK4 steps.
+    pub fn restart(&mut self) {
+        self.filled = 0;
+    }
+
+    /// [`Self::restart`] and take the lag rates anew (after the airspeed they scale with
+    /// changed).
+    pub fn restart_with_new_rates(&mut self) {
+        self.filled = 0;
+        self.refreeze = true;
+    }
+
+    /// Whether the next step starts the method afresh (with new lag rates if `true`).
+    pub fn is_restarting(&self) -> Option<bool> {
+        (self.filled == 0).then_some(self.refreeze)
+    }
+
+    /// Advance `x` from `t` to `t + dt`; `x` must be the state the last step produced, else
+    /// [`Self::restart`] first. On divergence returns [`AircraftError::Diverged`] naming
+    /// the time at the end of the step and the state; `x` then holds the diverged state.
+    #[inline(always)]
+    pub fn step<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        x: &mut [f64],
+    ) -> Result<(), AircraftError> {
+        let h = self.dt;
+        sys.rhs(t, x, &mut self.f);
+        if self.refreeze {
+            self.freeze_rates(sys);
+        }
+        // Nₙ = f − L xₙ into the history.
+        self.head = (self.head + 3) % 4;
+        let nn = &mut self.hist[self.head];
+        for ((ni, &fi), (&di, &xi)) in nn.iter_mut().zip(&self.f).zip(self.decay.iter().zip(&*x)) {
+            *ni = fi - di * xi;
+        }
+        for p in &self.pairs {
+            let (y, v) = (x[p.pos], x[p.vel]);
+            nn[p.pos] = self.f[p.pos] - (p.l[(0, 0)] * y + p.l[(0, 1)] * v);
+            nn[p.vel] = self.f[p.vel] - (p.l[(1, 0)] * y + p.l[(1, 1)] * v);
+        }
+        self.filled = (self.filled + 1).min(4);
+        if self.filled < 4 {
+            self.starter.step_from(sys, t, x, &self.f)?;
+        } else {
+            self.adams(x);
+            finish_step(sys, t + h, x)?;
+        }
+        Ok(())
+    }
+
+    /// Take the lag rates of `sys` at its last evaluation, with their propagators and weights.
+    fn freeze_rates<S: OdeSystem>(&mut self, sys: &S) {
+        let h = self.dt;
+        sys.decay_rates(&mut self.decay);
+        for p in &self.pairs {
+            self.decay[p.pos] = 0.0;
+            self.decay[p.vel] = 0.0;
+        }
+        for (i, &d) in self.decay.iter().enumerate() {
+            self.e[i] = (h * d).exp();
+            let w = weights(h, |tau| (tau * d).exp());
+            for j in 0..4 {
+                self.w[j][i] = w[j];
+            }
+        }
+        self.refreeze = false;
+    }
+
+    /// The exponential Adams–Bashforth update of `x` from the full history.
+    #[inline(always)]
+    fn adams(&mut self, x: &mut [f64]) {
+        let n: [&[f64]; 4] = std::array::from_fn(|j| &self.hist[(self.head + j) % 4][..]);
+        // Oscillator pairs first (from xₙ), written after the diagonal loop.
+        for (p, out) in self.pairs.iter().zip(self.pair_new.iter_mut()) {
+            let (a, b) = (p.pos, p.vel);
+            let mut s = p.e * Vector2::new(x[a], x[b]);
+            for j in 0..4 {
+                s += p.w[j] * Vector2::new(n[j][a], n[j][b]);
+            }
+            *out = [s[0], s[1]];
+        }
+        // Every slice of the state's length: the loop has no bounds checks and vectorises.
+        let len = x.len();
+        let (w0, w1, w2, w3) = (
+            &self.w[0][..len],
+            &self.w[1][..len],
+            &self.w[2][..len],
+            &self.w[3][..len],
+        );
+        let (n0, n1, n2, n3) = (&n[0][..len], &n[1][..len], &n[2][..len], &n[3][..len]);
+        let e = &self.e[..len];
+        for i in 0..len {
+            x[i] =
+                e[i] * x[i] + ((w0[i] * n0[i] + w1[i] * n1[i]) + (w2[i] * n2[i] + w3[i] * n3[i]));
+        }
+        for (p, v) in self.pairs.iter().zip(&self.pair_new) {
+            x[p.pos] = v[0];
+            x[p.vel] = v[1];
+        }
+    }
+}
