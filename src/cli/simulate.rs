@@ -28,8 +28,8 @@
 //!   columns `<component>_y<|y| m>_shear_n`, `…_bending_nm`, `…_torsion_nm`;
 //! * `stations.csv` — `index,y_m` of every station in `loads.csv` order (y negative on the left;
 //!   `index` counts root → tip on each component);
-//! * `simulate.json` — flight point, trim, step, duration, wall time, and per wing-root station the
-//!   extreme bending moments.
+//! * `simulate.json` — flight point, trim, step and method, duration, wall time, and per wing-root
+//!   station the extreme bending moments.
 //!
 //! A diverging simulation stops with an error naming the time and the state (exit 1) and writes
 //! nothing; a bad inputs file or flag is bad input (exit 2) naming the row and column or flag.
@@ -38,7 +38,7 @@ use crate::cli::aircraft::{model_error, trimmed_model, FlightArgs};
 use crate::error::{CliError, CliResult};
 use crate::output::Staging;
 use aircraft::dynamics::gust::{GustField, NoGust, OneMinusCosine, PathLine};
-use aircraft::dynamics::simulation::{default_step, Outputs, Simulation, MAX_STEP_S};
+use aircraft::dynamics::simulation::{default_step, Method, Outputs, Simulation, MAX_STEP_S};
 use aircraft::loads::{LoadsRecovery, SectionLoads};
 use aircraft::model::Controls;
 use aircraft::structure::Component;
@@ -70,6 +70,10 @@ pub struct Args {
     /// one output period (1/--rate-hz).
     #[arg(long)]
     pub dt_s: Option<f64>,
+    /// Time-stepping method: `ab4` (exponential Adams–Bashforth 4, one model evaluation per
+    /// step) or `rk4` (Lawson RK4, four); both fourth order.
+    #[arg(long, value_enum, default_value_t = MethodArg::Ab4)]
+    pub method: MethodArg,
     /// Output sample rate (Hz) of states.csv and loads.csv, at most 1/dt.
     #[arg(long, default_value_t = 50.0)]
     pub rate_hz: f64,
@@ -88,6 +92,31 @@ pub struct Args {
     /// Output folder.
     #[arg(long, default_value = "out/simulate")]
     pub out: PathBuf,
+}
+
+/// `--method` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Exponential Adams–Bashforth 4.
+    Ab4,
+    /// Lawson RK4.
+    Rk4,
+}
+
+impl MethodArg {
+    fn method(self) -> Method {
+        match self {
+            Self::Ab4 => Method::Ab4,
+            Self::Rk4 => Method::Rk4,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Ab4 => "ab4",
+            Self::Rk4 => "rk4",
+        }
+    }
 }
 
 /// Control channels of the inputs file: surface columns (deg) then throttles.
@@ -352,8 +381,9 @@ pub fn execute(args: &Args, inputs_text: &str, file: &str) -> CliResult<serde_js
     let aircraft_file = args.flight.aircraft_name();
     let mut rec = LoadsRecovery::new(&model).map_err(|e| model_error(&aircraft_file, e))?;
     let l = model.layout;
-    let mut sim =
+    let sim =
         Simulation::new(model, trim.x.clone(), dt).map_err(|e| model_error(&aircraft_file, e))?;
+    let mut sim = sim.with_method(args.method.method());
 
     // Headers.
     let n_state_cols = if args.all_states { l.len } else { l.aero };
@@ -424,6 +454,7 @@ pub fn execute(args: &Args, inputs_text: &str, file: &str) -> CliResult<serde_js
             "max_residual": trim.max_residual,
         },
         "dt_s": dt,
+        "method": args.method.name(),
         "steps": n_steps,
         "duration_s": n_steps as f64 * dt,
         "samples": state_rows.len(),
@@ -476,6 +507,7 @@ pub fn stage(_seed: u64, out: &Path) -> CliResult<serde_json::Value> {
         flight: FlightArgs::default(),
         duration_s: None,
         dt_s: None,
+        method: MethodArg::Ab4,
         rate_hz: 50.0,
         gust_w_mps: 0.0,
         gust_h_m: 107.0,

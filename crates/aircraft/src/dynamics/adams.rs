@@ -247,3 +247,114 @@ impl Ab4 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Classical Adams–Bashforth 4 weights (over `h`).
+    const AB4: [f64; 4] = [55.0 / 24.0, -59.0 / 24.0, 37.0 / 24.0, -9.0 / 24.0];
+
+    #[test]
+    fn weights_without_a_lag_are_adams_bashforth() {
+        let h = 0.005;
+        let w = weights(h, |_| 1.0);
+        for (wj, aj) in w.iter().zip(AB4) {
+            assert!((wj - h * aj).abs() < 1e-17, "{wj} vs {}", h * aj);
+        }
+    }
+
+    /// One exponential step is exact for `ẋ = d x + c(t)` with a cubic `c`: compare with the
+    /// variation-of-constants integral by composite Simpson's rule.
+    #[test]
+    fn one_step_is_exact_for_a_lag_driven_by_a_cubic() {
+        let h = 0.005;
+        let c = |t: f64| 0.3 - 2.0 * t + 40.0 * t * t - 900.0 * t * t * t;
+        for d in [-0.1, -122.0, -600.0] {
+            let w = weights(h, |tau| (tau * d).exp());
+            let x0 = 0.7;
+            let step = (h * d).exp() * x0 + (0..4).map(|j| w[j] * c(-(j as f64) * h)).sum::<f64>();
+            let m = 20_000;
+            let g = |s: f64| (d * (h - s)).exp() * c(s);
+            let hs = h / m as f64;
+            let mut simpson = g(0.0) + g(h);
+            for k in 1..m {
+                simpson += if k % 2 == 1 { 4.0 } else { 2.0 } * g(k as f64 * hs);
+            }
+            let exact = (h * d).exp() * x0 + simpson * hs / 3.0;
+            assert!((step - exact).abs() < 1e-14, "d = {d}: {step} vs {exact}");
+        }
+    }
+
+    /// A damped oscillator forced through a fast nonlinear lag:
+    /// `ÿ + 2ζωẏ + ω²y = sin z + cos 3t`, `ż = −λ z + 40 y² + sin 5t`.
+    struct Forced;
+
+    const OMEGA: f64 = 18.0;
+    const LAMBDA: f64 = 120.0;
+
+    impl OdeSystem for Forced {
+        fn dim(&self) -> usize {
+            3
+        }
+        fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+            dx[0] = x[1];
+            dx[1] = x[2].sin() + (3.0 * t).cos() - 2.0 * 0.03 * OMEGA * x[1] - OMEGA * OMEGA * x[0];
+            dx[2] = -LAMBDA * x[2] + 40.0 * x[0] * x[0] + (5.0 * t).sin();
+        }
+        fn decay_rates(&self, d: &mut [f64]) {
+            d.copy_from_slice(&[0.0, 0.0, -LAMBDA]);
+        }
+    }
+
+    fn oscillator() -> Oscillator {
+        Oscillator {
+            pos: 0,
+            vel: 1,
+            omega_rad_s: OMEGA,
+            damping_ratio: 0.03,
+        }
+    }
+
+    fn run_ab4(h: f64, t_end: f64) -> Vec<f64> {
+        let mut m = Ab4::new(3, h, &[oscillator()]);
+        let mut x = vec![0.01, 0.0, 0.0];
+        let n = (t_end / h).round() as usize;
+        for k in 0..n {
+            m.step(&mut Forced, k as f64 * h, &mut x).unwrap();
+        }
+        x
+    }
+
+    #[test]
+    fn converges_at_fourth_order_and_matches_rk4() {
+        let (h, t_end) = (0.005, 2.0);
+        // Reference: RK4 at h/16.
+        let href = h / 16.0;
+        let mut rk = Rk4::new(3, href).with_oscillators(&[oscillator()]);
+        let mut xr = vec![0.01, 0.0, 0.0];
+        for k in 0..(t_end / href).round() as usize {
+            rk.step(&mut Forced, k as f64 * href, &mut xr).unwrap();
+        }
+        let err = |x: &[f64]| {
+            x.iter()
+                .zip(&xr)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        let (e1, e2) = (err(&run_ab4(h, t_end)), err(&run_ab4(h / 2.0, t_end)));
+        let ratio = e1 / e2;
+        assert!(
+            (11.0..22.0).contains(&ratio),
+            "error ratio {ratio} ({e1:e}, {e2:e})"
+        );
+        // As accurate as RK4 at the same step to within a small factor, at a quarter of the
+        // evaluations.
+        let mut rk = Rk4::new(3, h).with_oscillators(&[oscillator()]);
+        let mut x4 = vec![0.01, 0.0, 0.0];
+        for k in 0..(t_end / h).round() as usize {
+            rk.step(&mut Forced, k as f64 * h, &mut x4).unwrap();
+        }
+        assert!(e1 < 1.5 * err(&x4), "AB4 {e1:e} against RK4 {:e}", err(&x4));
+    }
+}

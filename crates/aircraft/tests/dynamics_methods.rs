@@ -1,0 +1,153 @@
+//! The simulation's exponential Adams–Bashforth 4 (one right-hand side per step) against the
+//! Lawson RK4 (four per step) on the full flexible aircraft from trim.
+
+use aircraft::dynamics::gust::{GustField, NoGust, OneMinusCosine, PathLine};
+use aircraft::dynamics::simulation::{default_step, Method, Simulation};
+use aircraft::loads::{LoadsRecovery, SectionLoads};
+use aircraft::model::Controls;
+use aircraft::structure::Component;
+use aircraft::trim::trimmed_table_1;
+
+/// Right-wing root bending (N·m) and pilot-station load factor every `every` steps of a
+/// `t_end` s run by `method` at step `dt`, with an elevator input `de(t)` (rad) and `gust`.
+fn history(
+    method: Method,
+    dt: f64,
+    t_end: f64,
+    every: usize,
+    de: impl Fn(f64) -> f64,
+    gust: &dyn GustField,
+) -> Vec<[f64; 2]> {
+    let (m, t) = trimmed_table_1().unwrap();
+    let mut rec = LoadsRecovery::new(&m).unwrap();
+    let root = rec.root(Component::WingRight).unwrap();
+    let mut fs = vec![SectionLoads::default(); rec.n_stations()];
+    let mut sim = Simulation::new(m, t.x.clone(), dt)
+        .unwrap()
+        .with_method(method);
+    let elevator = Controls::channel("elevator").unwrap();
+    let mut out = Vec::new();
+    for k in 0..(t_end / dt).round() as usize {
+        let mut u = t.controls;
+        u.surfaces_rad[elevator] += de(k as f64 * dt);
+        sim.step(&u, gust).unwrap();
+        if (k + 1) % every == 0 {
+            let dx = sim.derivatives(&u, gust).to_vec();
+            rec.force_summation(&sim.model, sim.x(), &dx, &mut fs);
+            out.push([fs[root].bending_nm, sim.outputs(&u, gust).nz_pilot]);
+        }
+    }
+    out
+}
+
+/// Largest difference of each channel over its range in `reference`.
+fn relative_error(a: &[[f64; 2]], reference: &[[f64; 2]]) -> [f64; 2] {
+    assert_eq!(a.len(), reference.len());
+    std::array::from_fn(|c| {
+        let (lo, hi) = reference.iter().fold((f64::MAX, f64::MIN), |(lo, hi), v| {
+            (lo.min(v[c]), hi.max(v[c]))
+        });
+        a.iter()
+            .zip(reference)
+            .map(|(p, q)| (p[c] - q[c]).abs())
+            .fold(0.0, f64::max)
+            / (hi - lo)
+    })
+}
+
+fn step() -> f64 {
+    let (m, t) = trimmed_table_1().unwrap();
+    default_step(&m, t.tas_m_s)
+}
+
+/// A sharp 1 − cos gust (H = 60 m, 8 m/s): AB4 at the default step stays within 2e-5 of the
+/// response range of RK4 at a quarter of the step (the reference) in root bending and pilot load
+/// factor, its bending error falls by more than 10 when the step is halved (fourth order), and at
+/// the cost of RK4 (four evaluations per default step, i.e. a quarter of the step) it is more
+/// accurate than RK4.
+#[test]
+fn gust_response_agrees_with_rk4_at_fourth_order() {
+    let h = step();
+    let gust = OneMinusCosine {
+        w_up_mps: 8.0,
+        h_m: 60.0,
+        path: PathLine::new([150.0, 0.0, 0.0], 0.0),
+    };
+    let t_end = 3.0;
+    let run = |method, div: usize| {
+        let r = history(method, h / div as f64, t_end, 8 * div, |_| 0.0, &gust);
+        move |reference: &[[f64; 2]]| relative_error(&r, reference)
+    };
+    let reference = history(Method::Rk4, h / 4.0, t_end, 32, |_| 0.0, &gust);
+    let e1 = run(Method::Ab4, 1)(&reference);
+    let e2 = run(Method::Ab4, 2)(&reference);
+    let e4 = run(Method::Ab4, 4)(&reference);
+    let rk = run(Method::Rk4, 1)(&reference);
+    for c in 0..2 {
+        assert!(e1[c] < 2e-5, "channel {c}: error {:e}", e1[c]);
+        assert!(
+            e4[c] < rk[c],
+            "channel {c}: AB4 at h/4 {:e}, RK4 at h {:e}",
+            e4[c],
+            rk[c]
+        );
+    }
+    let ratio = e1[0] / e2[0];
+    assert!(
+        ratio > 10.0,
+        "bending error ratio {ratio} ({:e}, {:e})",
+        e1[0],
+        e2[0]
+    );
+}
+
+/// An elevator doublet (steps at whole steps of the run): the method restarts at each jump and
+/// stays with RK4 at the same step to 1e-4 of the response range.
+#[test]
+fn doublet_response_agrees_with_rk4() {
+    let h = step();
+    let de = |t: f64| {
+        if (0.5..1.0).contains(&t) {
+            -0.02
+        } else if (1.0..1.5).contains(&t) {
+            0.02
+        } else {
+            0.0
+        }
+    };
+    let t_end = 3.0;
+    let rk = history(Method::Rk4, h, t_end, 8, de, &NoGust);
+    let ab = history(Method::Ab4, h, t_end, 8, de, &NoGust);
+    let e = relative_error(&ab, &rk);
+    assert!(e[0] < 1e-4 && e[1] < 1e-4, "errors {e:?}");
+}
+
+/// `set_state` restarts the method: continuing from a state taken from another run gives
+/// that run's result.
+#[test]
+fn set_state_restarts_the_history() {
+    let h = step();
+    let (m, t) = trimmed_table_1().unwrap();
+    let u = {
+        let mut u = t.controls;
+        u.surfaces_rad[Controls::channel("elevator").unwrap()] -= 0.01;
+        u
+    };
+    let mut a = Simulation::new(m.clone(), t.x.clone(), h).unwrap();
+    for _ in 0..50 {
+        a.step(&u, &NoGust).unwrap();
+    }
+    // b runs elsewhere first, then is put onto a's state.
+    let mut b = Simulation::new(m.clone(), t.x.clone(), h).unwrap();
+    for _ in 0..20 {
+        b.step(&t.controls, &NoGust).unwrap();
+    }
+    b.set_state(a.t(), a.x()).unwrap();
+    let mut c = Simulation::new(m, a.x().to_vec(), h).unwrap();
+    for _ in 0..40 {
+        b.step(&u, &NoGust).unwrap();
+        c.step(&u, &NoGust).unwrap();
+    }
+    assert_eq!(b.x(), c.x());
+    assert!(b.set_state(0.0, &[0.0; 3]).is_err());
+}
