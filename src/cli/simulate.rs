@@ -411,8 +411,8 @@ pub fn execute(args: &Args, inputs_text: &str, file: &str) -> CliResult<serde_js
         row.extend_from_slice(&sim.x()[..n_state_cols]);
         row.extend(u.to_vec(ne));
         state_rows.push(row);
-        let dx = sim.derivatives(u, gust_field).to_vec();
-        rec.force_summation(&sim.model, sim.x(), &dx, &mut fs);
+        // `outputs` evaluated f(t, x) at this state with these controls.
+        rec.force_summation(&sim.model, sim.x(), sim.last_derivatives(), &mut fs);
         let mut lr = Vec::with_capacity(1 + 3 * n_st);
         lr.push(sim.t());
         for s in &fs {

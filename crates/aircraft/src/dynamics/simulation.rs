@@ -399,9 +399,15 @@ impl Simulation {
         Ok(())
     }
 
-    /// Outputs at the current state.
+    /// Outputs at the current state; [`Self::last_derivatives`] then holds `f(t, x)`.
     pub fn outputs<G: GustField + ?Sized>(&mut self, u: &Controls, gust: &G) -> Outputs {
         self.model.outputs(self.t, &self.x, u, gust, &mut self.dx)
+    }
+
+    /// `f(t, x)` of the last [`Self::outputs`] or [`Self::derivatives`] call (zeros before
+    /// either).
+    pub fn last_derivatives(&self) -> &[f64] {
+        &self.dx
     }
 
     /// `f(t, x)` at the current state (also refreshes `model.last`).
