@@ -172,7 +172,7 @@ pub struct ControlConfig {
     /// or for spoilers the incidence change per unit deflection.
     pub effectiveness: f64,
     /// Sign: deflection of the surface (trailing edge down / towards the normal-force side
-    /// reduction, see [`crate::aero::controls`]) per unit channel input.
+    /// reduction, see [`crate::aero::strip::control_increments`]) per unit channel input.
     pub gain: f64,
     /// `"flap"` (trailing-edge flap, elevator, aileron, rudder), `"spoiler"` (upper-surface
     /// panel, positive up, lift dump) or `"incidence"` (all-moving stabiliser).

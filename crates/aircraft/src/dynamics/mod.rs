@@ -9,6 +9,8 @@
 //! * [`gust`] — gust fields as functions of time and position (gust penetration);
 //! * [`integrator`] — RK4 with exactly propagated modal oscillators (integrating factor),
 //!   quaternion normalisation and divergence detection;
+//! * [`adams`] — the exponential Adams–Bashforth 4 (one right-hand side per step; oscillators
+//!   and aerodynamic lags exact), the simulation's default;
 //! * [`shapes`] — mode shapes at the aerodynamic elements as dense blocked matrices (elastic
 //!   kinematics and generalised forces as matrix–vector products);
 //! * [`simulation`] — the simulation API (step with controls and gust; outputs).

@@ -1,10 +1,18 @@
 //! Simulation API: advance the assembled [`FlexibleAircraft`] with control inputs and a gust
-//! field by fixed-step RK4 (the modal oscillators propagated exactly, see
-//! [`super::integrator`]), and read states, outputs and loads.
+//! field by a fixed-step fourth-order method, and read states, outputs and loads.
+//!
+//! Two methods ([`Method`]), both with the modal oscillators propagated exactly:
+//!
+//! * [`Method::Ab4`] (default): the exponential Adams–Bashforth 4 of [`super::adams`], one
+//!   evaluation of the right-hand side per step, the indicial lags and downwash delay lines also
+//!   integrated exactly. It restarts (three RK4 steps) when a control jumps by more than
+//!   [`CONTROL_JUMP`] in one step, and takes its frozen lag rates anew when the speed has changed
+//!   by more than [`SPEED_RESTART`] since they were taken.
+//! * [`Method::Rk4`]: the Lawson RK4 of [`super::integrator`], four evaluations per step.
 //!
 //! Controls are held constant over a step (zero-order hold at the step rate). The step is at
 //! most 5 ms and, with aerodynamics, at most 0.6 of the fastest aerodynamic time constant
-//! ([`default_step`]), so RK4 resolves the fastest (non-circulatory) lag to 0.1 %.
+//! ([`default_step`]).
 
 use super::adams::Ab4;
 use super::gust::GustField;
@@ -20,7 +28,8 @@ pub const MAX_STEP_S: f64 = 0.005;
 /// Default step for a model flying at true airspeed `tas_m_s`: `min(5 ms, 0.6 τ_min)`, `τ_min`
 /// the fastest aerodynamic time constant. At `h = 0.6 τ` RK4's one-step factor for `ẋ = −x/τ`
 /// is `1 − 0.6 + 0.6²/2 − 0.6³/6 + 0.6⁴/24 = 0.5494` against the exact `e^−0.6 = 0.5488`
-/// (0.1 %), far inside its stability limit `h < 2.785 τ`.
+/// (0.1 %), far inside its stability limit `h < 2.785 τ`; the exponential Adams method
+/// propagates the lag exactly and resolves its input (a cubic over four steps).
 pub fn default_step(model: &FlexibleAircraft, tas_m_s: f64) -> f64 {
     match model.fastest_aero_time_constant(tas_m_s) {
         Some(tau) if tau > 0.0 => MAX_STEP_S.min(0.6 * tau),
