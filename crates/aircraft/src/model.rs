@@ -26,7 +26,7 @@ use crate::dynamics::modal::ModalDynamics;
 use crate::dynamics::quaternion;
 use crate::dynamics::rigid::{cross, dot, RigidBody, G0};
 use crate::dynamics::shapes::{ElementShapes, Kernel};
-use crate::dynamics::StateLayout;
+use crate::dynamics::{LinearBlock, StateLayout};
 use crate::error::AircraftError;
 use crate::propulsion::Propulsion;
 use crate::structure::{Component, ModalModel, PointMass};
@@ -425,6 +425,20 @@ impl FlexibleAircraft {
         }
     }
 
+    /// The downwash delay lines' 2 × 2 linear blocks at the last [`Self::derivatives`] call
+    /// into `blocks` (state indices), see [`crate::aero::AeroModel::delay_blocks`].
+    pub fn linear_blocks(&self, blocks: &mut Vec<LinearBlock>) {
+        blocks.clear();
+        if let Some(a) = &self.aero {
+            let o = self.layout.aero;
+            blocks.extend(a.delay_blocks(&self.work).map(|(k, m)| LinearBlock {
+                a: o + k,
+                b: o + k + 1,
+                l: nalgebra::Matrix2::new(m[0][0], m[0][1], m[1][0], m[1][1]),
+            }));
+        }
+    }
+
     /// Per-element kinematics of state `x` at time `t` into the aerodynamic work arrays: rigid
     /// `v + ω × (r − r_cg)` plus elastic rate `Σ uᵢη̇ᵢ`, elastic rotation `Σ θᵢηᵢ`, angular
     /// velocity `ω + Σ θᵢη̇ᵢ`, and the gust at the element's own NED position (gust
@@ -705,8 +719,15 @@ impl FlexibleAircraft {
 
         // Engines: thrust along the thrust line at the engine point.
         let lapse = self.propulsion.density_factor(rho);
-        for (k, e) in self.propulsion.engines.iter().enumerate() {
-            let thrust = x[l.engines + k] * e.thrust_max_n * lapse;
+        let mut thrust_n = [[0.0; 3]; MAX_ENGINES];
+        for ((e, f_k), &x_k) in self
+            .propulsion
+            .engines
+            .iter()
+            .zip(&mut thrust_n)
+            .zip(&x[l.engines..l.engines + l.n_engines])
+        {
+            let thrust = x_k * e.thrust_max_n * lapse;
             let f = [
                 thrust * e.direction[0],
                 thrust * e.direction[1],
@@ -722,10 +743,17 @@ impl FlexibleAircraft {
                 force[a] += f[a];
                 moment[a] += m[a];
             }
-            for i in 0..nm {
+            *f_k = f;
+        }
+        // Qᵢ += Σ_k uᵢ(engine k)·F_k, engines in order, the sum of each mode in a register.
+        let ne = l.n_engines;
+        for (i, q) in self.q_gen.iter_mut().enumerate().take(nm) {
+            let mut acc = *q;
+            for (k, f) in thrust_n.iter().enumerate().take(ne) {
                 let s = &self.engine_shapes[k * nm + i];
-                self.q_gen[i] += s[0] * f[0] + s[1] * f[1] + s[2] * f[2];
+                acc += s[0] * f[0] + s[1] * f[1] + s[2] * f[2];
             }
+            *q = acc;
         }
 
         // Rigid body, modes, engines.
@@ -733,7 +761,6 @@ impl FlexibleAircraft {
             .rigid
             .derivatives(&l, x, force, moment, self.options.gravity_m_s2, dx);
         self.modal.derivatives(&l, x, &self.q_gen, dx);
-        let ne = l.n_engines;
         self.propulsion.derivatives(
             &x[l.engines..l.engines + ne],
             &u.throttle[..ne],

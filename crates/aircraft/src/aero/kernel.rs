@@ -17,8 +17,9 @@
 //! The bodies (fuselage segments and nacelles) are one more pass ([`BodyTable`]), and
 //! [`AeroWork::resultant`] sums the loads. Submodules: the pass-1/3 blocks (`kernel_blocks.rs`),
 //! the rate coefficients and portable rate loop (`kernel_rates.rs`), the bodies
-//! (`kernel_bodies.rs`) and the AVX2 forms of the rates and the resultant (`kernel_avx2.rs`,
-//! selected at run time, identical results bit for bit).
+//! (`kernel_bodies.rs`), the AVX2 forms of the rates and the resultant (`kernel_avx2.rs`) and
+//! the AVX-512F form of the rates (`kernel_avx512.rs`), selected at run time, identical results
+//! bit for bit.
 //!
 //! The angle `α = atan2(−u_n, u_c)` uses [`atan2`], a branch-free form of the Cephes arctangent
 //! (error below 2 ulp against the C library's).
@@ -123,6 +124,9 @@ fn resultant_portable(
 #[cfg(target_arch = "x86_64")]
 #[path = "kernel_avx2.rs"]
 mod avx2;
+#[cfg(target_arch = "x86_64")]
+#[path = "kernel_avx512.rs"]
+mod avx512;
 #[path = "kernel_blocks.rs"]
 mod blocks;
 #[path = "kernel_bodies.rs"]
@@ -287,12 +291,19 @@ impl AeroWork {
     }
 
     /// `Σ c_l S` of the strips `range` for each wing side (right, left).
+    #[inline(always)]
     pub fn wing_lift(&self, lt: &LiftingTable, range: Range<usize>) -> [f64; 2] {
-        let mut cl_side = [0.0; 3];
-        for k in range {
-            cl_side[lt.wing_side[k]] += self.cl[k] * lt.area_m2[k];
+        // Two running sums in registers, strip order kept: a strip of the other side (or of no
+        // wing) adds nothing to a sum (select, not an indexed store that chains through memory).
+        let (mut right, mut left) = (0.0, 0.0);
+        let r = range;
+        let strips = self.cl[r.clone()].iter().zip(&lt.area_m2[r.clone()]);
+        for ((&cl, &area), &side) in strips.zip(&lt.wing_side[r]) {
+            let v = cl * area;
+            right += if side == 0 { v } else { 0.0 };
+            left += if side == 1 { v } else { 0.0 };
         }
-        [cl_side[0], cl_side[1]]
+        [right, left]
     }
 
     /// Resultant of the element loads: `(Σ F_k, Σ M_k + arm_k × F_k)` with `arm` the element
@@ -468,11 +479,60 @@ impl LiftingTable {
     /// states are contiguous, so its derivatives are one 8-wide operation (see [`RateRow`]).
     #[inline(always)]
     pub fn rates(&self, range: Range<usize>, x: &[f64], dx: &mut [f64], w: &mut AeroWork) {
+        self.rates_blocks::<4>(range, x, dx, w);
+    }
+
+    /// [`Self::rates`] with blocks of `L` strips: with `L = 8` on a processor with AVX-512F
+    /// the whole blocks of 8 run in 512-bit vectors, the other strips as for `L = 4` (the
+    /// AVX2 form where available, else the portable loop; the same results bit for bit).
+    #[inline(always)]
+    pub fn rates_blocks<const L: usize>(
+        &self,
+        range: Range<usize>,
+        x: &[f64],
+        dx: &mut [f64],
+        w: &mut AeroWork,
+    ) {
+        #[allow(unused_mut)]
+        let mut s = range.start;
+        #[cfg(target_arch = "x86_64")]
+        if L == avx512::BLOCK && std::arch::is_x86_feature_detected!("avx512f") {
+            let (xs, ds, io) = self.rate_args(s..range.end, x, dx, w);
+            let cols = self.rate_cols.slice(s..range.end);
+            // SAFETY: the processor supports AVX-512F (checked just above).
+            s += unsafe { avx512::rates(xs, ds, cols, io) };
+        }
+        let r = s..range.end;
+        if !r.is_empty() {
+            let rows = (&self.rate_rows[r.clone()], self.rate_cols.slice(r.clone()));
+            let (xs, ds, io) = self.rate_args(r, x, dx, w);
+            #[cfg(target_arch = "x86_64")]
+            if avx2_available() {
+                // SAFETY: the processor supports AVX2 (checked just above).
+                unsafe { avx2::rates(xs, ds, rows, io) };
+            } else {
+                rates_portable(xs, ds, rows.0, io);
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            rates_portable(xs, ds, rows.0, io);
+        }
+        for (c, &m) in w.cl[range.clone()].iter_mut().zip(&self.cl_max[range]) {
+            *c = limit_section_lift(*c, m);
+        }
+    }
+
+    /// The states, derivatives and [`RateIo`] of strips `r` for the rate loops.
+    #[inline(always)]
+    fn rate_args<'a>(
+        &'a self,
+        r: Range<usize>,
+        x: &'a [f64],
+        dx: &'a mut [f64],
+        w: &'a mut AeroWork,
+    ) -> (&'a [f64], &'a mut [f64], RateIo<'a>) {
         const NS: usize = N_SECTION_STATES;
-        let r = range.clone();
         let xs = &x[r.start * NS..r.end * NS];
         let ds = &mut dx[r.start * NS..r.end * NS];
-        let rows = (&self.rate_rows[r.clone()], self.rate_cols.slice(r.clone()));
         let io = RateIo {
             vp: &w.vp[r.clone()],
             alpha_c: &w.alpha_c[r.clone()],
@@ -482,20 +542,9 @@ impl LiftingTable {
             slope: &self.lift_slope[r.clone()],
             cn_nc: &mut w.cn_nc[r.clone()],
             cm_unsteady: &mut w.cm_unsteady[r.clone()],
-            cl: &mut w.cl[r.clone()],
+            cl: &mut w.cl[r],
         };
-        #[cfg(target_arch = "x86_64")]
-        if avx2_available() {
-            // SAFETY: the processor supports AVX2 (checked just above).
-            unsafe { avx2::rates(xs, ds, rows, io) };
-        } else {
-            rates_portable(xs, ds, rows.0, io);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        rates_portable(xs, ds, rows.0, io);
-        for (c, &m) in w.cl[r].iter_mut().zip(&self.cl_max[range]) {
-            *c = limit_section_lift(*c, m);
-        }
+        (xs, ds, io)
     }
 
     /// Diagonal of the indicial rates' Jacobian of every strip into `d` (its states):
@@ -601,13 +650,14 @@ mod tests {
             .collect()
     }
 
-    /// The AVX2 rates and resultant equal the portable loops bit for bit.
+    /// The AVX2 and AVX-512 rates and the AVX2 resultant equal the portable loops bit for bit.
     #[test]
     fn avx2_forms_match_the_portable_loops() {
         if !avx2_available() {
             return;
         }
-        let n = 7;
+        // Two blocks of 8 (AVX-512), then a block of 4 and three single strips (AVX2).
+        let n = 23;
         // Strips of different chords: different coefficients per strip.
         let rows: Vec<RateRow> = (0..n)
             .map(|k| {
@@ -625,7 +675,7 @@ mod tests {
         rows.iter().for_each(|r| cols.push(r));
         let xs = noise(8 * n, 1);
         let inp: Vec<Vec<f64>> = (0..6).map(|i| noise(n, 10 + i)).collect();
-        let run = |avx: bool| {
+        let run = |kind: usize| {
             let mut ds = vec![0.0; 8 * n];
             let (mut cn, mut cm, mut cl) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
             let io = RateIo {
@@ -639,20 +689,41 @@ mod tests {
                 cm_unsteady: &mut cm,
                 cl: &mut cl,
             };
-            if avx {
+            match kind {
                 // SAFETY: AVX2 is available (checked at the top of the test).
                 #[cfg(target_arch = "x86_64")]
-                unsafe {
-                    avx2::rates(&xs, &mut ds, (&rows, cols.slice(0..n)), io)
-                };
-            } else {
-                rates_portable(&xs, &mut ds, &rows, io);
+                1 => unsafe { avx2::rates(&xs, &mut ds, (&rows, cols.slice(0..n)), io) },
+                #[cfg(target_arch = "x86_64")]
+                2 => {
+                    // SAFETY: AVX-512F is available (checked by the caller below).
+                    let m = unsafe { avx512::rates(&xs, &mut ds, cols.slice(0..n), io) };
+                    assert_eq!(m, 16);
+                    let (xr, dr) = (&xs[8 * m..], &mut ds[8 * m..]);
+                    let io = RateIo {
+                        vp: &inp[0][m..],
+                        alpha_c: &inp[1][m..],
+                        alpha_g: &inp[2][m..],
+                        alpha_m: &inp[3][m..],
+                        q: &inp[4][m..],
+                        slope: &inp[5][m..],
+                        cn_nc: &mut cn[m..],
+                        cm_unsteady: &mut cm[m..],
+                        cl: &mut cl[m..],
+                    };
+                    // SAFETY: AVX2 is available (checked at the top of the test).
+                    unsafe { avx2::rates(xr, dr, (&rows[m..], cols.slice(m..n)), io) };
+                }
+                _ => rates_portable(&xs, &mut ds, &rows, io),
             }
             (ds, cn, cm, cl)
         };
-        let (a, b) = (run(false), run(true));
+        let (a, b) = (run(0), run(1));
         assert!(a == b, "rates differ");
         assert!(a.0.iter().all(|v| *v != 0.0));
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            assert!(run(2) == a, "AVX-512 rates differ");
+        }
 
         let nc = 3;
         let v: Vec<Vec<f64>> = (0..9).map(|i| noise(4 * nc, 20 + i)).collect();

@@ -18,7 +18,8 @@
 use super::bodies::{ring_wing_lift_slope, BodyData, NacelleData};
 use super::config::{AeroConfig, SurfaceKind, CONTROL_CHANNELS};
 use super::downwash::{
-    datcom_deps_dalpha, delay_decay_rates, delay_equilibrium, delay_fastest_rate, delay_output,
+    datcom_deps_dalpha, delay_equilibrium, delay_fastest_rate, delay_output, delay_section_block,
+    N_PADE_SECTIONS,
     delay_rates, N_DELAY_STATES,
 };
 use super::indicial::{SectionIndicial, TwoTerm, N_SECTION_STATES};
@@ -515,17 +516,23 @@ impl AeroModel {
         t
     }
 
-    /// Diagonal of the aerodynamic states' Jacobian `∂ẋᵢ/∂xᵢ` (1/s) at the last evaluation in
-    /// `w` into `d` ([`Self::n_states`] entries): the strips' indicial lags and the downwash
-    /// delay lines, for integrating-factor methods.
+    /// Diagonal of the strips' indicial-state Jacobian `∂ẋᵢ/∂xᵢ` (1/s) at the last evaluation
+    /// in `w` into `d` ([`Self::n_states`] entries; the delay-line entries are left alone, see
+    /// [`Self::delay_blocks`]), for exponential integrators.
     pub fn decay_rates(&self, w: &AeroWork, d: &mut [f64]) {
         self.lifting.decay_rates(w, d);
-        for (j, line) in self.downwash.iter().enumerate() {
-            if let Some(o) = line.state_offset {
-                let v = w.airspeed[self.wing_root[j]];
-                delay_decay_rates(line.tail_arm_m / v, &mut d[o..o + N_DELAY_STATES]);
-            }
-        }
+    }
+
+    /// The 2 × 2 linear blocks of the downwash delay lines' Padé sections at the last evaluation
+    /// in `w`: `(index of ξ₁ among the aero states, block)`, ξ₂ following ξ₁.
+    pub fn delay_blocks(&self, w: &AeroWork) -> impl Iterator<Item = (usize, [[f64; 2]; 2])> + '_ {
+        let v = self.wing_root.map(|r| w.airspeed[r]);
+        self.downwash.iter().enumerate().flat_map(move |(j, line)| {
+            let block = delay_section_block(line.tail_arm_m / v[j]);
+            line.state_offset
+                .into_iter()
+                .flat_map(move |o| (0..N_PADE_SECTIONS).map(move |k| (o + 2 * k, block)))
+        })
     }
 
     /// Work arrays for [`Self::evaluate_work`] and [`Self::equilibrium_work`].
@@ -604,7 +611,7 @@ impl AeroModel {
         let wing = self.wing.clone();
         w.downwash_rad[wing.clone()].fill(0.0);
         lt.inputs::<L>(wing.clone(), w);
-        lt.rates(wing.clone(), x, dx, w);
+        lt.rates_blocks::<L>(wing.clone(), x, dx, w);
         let mut cl_side = self.wing_lift(w);
         let mut eps = [0.0; 2];
         for (j, line) in self.downwash.iter().enumerate() {
@@ -621,7 +628,7 @@ impl AeroModel {
         }
         let tail = self.set_tail_downwash(eps, w);
         lt.inputs::<L>(tail.clone(), w);
-        lt.rates(tail, x, dx, w);
+        lt.rates_blocks::<L>(tail, x, dx, w);
         lt.loads::<L>(0..self.n_lift, rho_kg_m3, w);
         self.bodies.loads(rho_kg_m3, w);
         AeroSummary {
@@ -631,6 +638,7 @@ impl AeroModel {
     }
 
     /// `Σ c_l S` of the wing strips of each side (right, left) from `w.cl`.
+    #[inline(always)]
     fn wing_lift(&self, w: &AeroWork) -> [f64; 2] {
         w.wing_lift(&self.lifting, self.wing.clone())
     }

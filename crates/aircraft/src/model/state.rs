@@ -9,12 +9,15 @@ impl FlexibleAircraft {
     /// Physical bounds of the state: returns the first offending index, value and reason.
     pub fn check_state(&self, x: &[f64]) -> Option<(usize, f64, &'static str)> {
         let l = &self.layout;
-        // Any infinite or NaN value has all exponent bits set (a vectorised OR over the state).
+        // Any infinite or NaN value has all exponent bits set: adding one unit of the exponent
+        // field (2⁵²) to the exponent bits then carries into bit 63, which no finite value
+        // reaches. Integer AND, ADD and OR only: the fold vectorises across the state.
         const EXP: u64 = 0x7ff0_0000_0000_0000;
-        let bad = x
+        const EXP_ONE: u64 = 1 << 52;
+        let carry = x
             .iter()
-            .fold(0u64, |acc, v| acc | u64::from(v.to_bits() & EXP == EXP));
-        if bad != 0 {
+            .fold(0u64, |acc, v| acc | ((v.to_bits() & EXP) + EXP_ONE));
+        if carry >> 63 != 0 {
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
                 return Some((i, x[i], "not finite"));
             }
