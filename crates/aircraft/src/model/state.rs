@@ -11,12 +11,19 @@ impl FlexibleAircraft {
         let l = &self.layout;
         // Any infinite or NaN value has all exponent bits set: adding one unit of the exponent
         // field (2⁵²) to the exponent bits then carries into bit 63, which no finite value
-        // reaches. Integer AND, ADD and OR only: the fold vectorises across the state.
+        // reaches. Integer AND, ADD and OR only, on eight lanes: the fold vectorises.
         const EXP: u64 = 0x7ff0_0000_0000_0000;
         const EXP_ONE: u64 = 1 << 52;
-        let carry = x
-            .iter()
-            .fold(0u64, |acc, v| acc | ((v.to_bits() & EXP) + EXP_ONE));
+        let mark = |v: f64| (v.to_bits() & EXP) + EXP_ONE;
+        let (chunks, rest) = x.as_chunks::<8>();
+        let mut lanes = [0u64; 8];
+        for c in chunks {
+            for (a, &v) in lanes.iter_mut().zip(c) {
+                *a |= mark(v);
+            }
+        }
+        let carry = rest.iter().fold(0u64, |acc, &v| acc | mark(v));
+        let carry = lanes.iter().fold(carry, |acc, &a| acc | a);
         if carry >> 63 != 0 {
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
                 return Some((i, x[i], "not finite"));
@@ -95,5 +102,37 @@ impl FlexibleAircraft {
             }
         }
         d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::config::AircraftConfig;
+    use crate::model::{FlexibleAircraft, ModelOptions};
+
+    /// A NaN or infinity anywhere in the state (the eight-lane chunks and the remainder) is
+    /// reported at its index; the largest finite, subnormal and signed-zero values are not.
+    #[test]
+    fn check_state_finds_every_non_finite_value() {
+        let cfg = AircraftConfig::default_aircraft();
+        let m = FlexibleAircraft::new(&cfg, 0.6, ModelOptions::default()).unwrap();
+        let x0 = m.level_state(3700.0, 196.0, 0.05, 0.05, 0.6);
+        assert_eq!(m.check_state(&x0), None);
+        let n = x0.len();
+        for i in [0, 7, 8, n / 2, n - 1] {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut x = x0.clone();
+                x[i] = bad;
+                let (j, v, why) = m.check_state(&x).expect("caught");
+                assert_eq!((j, why), (i, "not finite"));
+                assert!(v.is_nan() == bad.is_nan());
+            }
+        }
+        let l = m.layout;
+        let mut x = x0.clone();
+        x[l.aero] = f64::MAX;
+        x[l.aero + 1] = f64::MIN_POSITIVE / 4.0;
+        x[l.aero + 2] = -0.0;
+        assert_eq!(m.check_state(&x), None);
     }
 }
