@@ -67,14 +67,11 @@ pub fn delay_rates(tau_s: f64, u: f64, x: &[f64], dx: &mut [f64]) -> f64 {
     y
 }
 
-/// Diagonal of the delay line's Jacobian `∂ξ̇ⱼ/∂ξⱼ` for a delay of `tau_s` into `d`
-/// ([`N_DELAY_STATES`] entries): `0` for each `ξ₁`, `−6N/τ` for each `ξ₂`.
-pub fn delay_decay_rates(tau_s: f64, d: &mut [f64]) {
+/// The linear block of one section of a delay of `tau_s` on its states `(ξ₁, ξ₂)`:
+/// `[[0, 1/τ_N], [−12/τ_N, −6/τ_N]]` (row-major; the section's input enters separately).
+pub fn delay_section_block(tau_s: f64) -> [[f64; 2]; 2] {
     let it = N_PADE_SECTIONS as f64 / tau_s;
-    for k in 0..N_PADE_SECTIONS {
-        d[2 * k] = 0.0;
-        d[2 * k + 1] = -6.0 * it;
-    }
+    [[0.0, it], [-12.0 * it, -6.0 * it]]
 }
 
 /// Output of the delay without computing rates.

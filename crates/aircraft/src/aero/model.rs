@@ -18,9 +18,8 @@
 use super::bodies::{ring_wing_lift_slope, BodyData, NacelleData};
 use super::config::{AeroConfig, SurfaceKind, CONTROL_CHANNELS};
 use super::downwash::{
-    datcom_deps_dalpha, delay_equilibrium, delay_fastest_rate, delay_output, delay_section_block,
-    N_PADE_SECTIONS,
-    delay_rates, N_DELAY_STATES,
+    datcom_deps_dalpha, delay_equilibrium, delay_fastest_rate, delay_output, delay_rates,
+    delay_section_block, N_DELAY_STATES, N_PADE_SECTIONS,
 };
 use super::indicial::{SectionIndicial, TwoTerm, N_SECTION_STATES};
 use super::kernel::{AeroWork, BodyTable, LiftingRow, LiftingTable};

@@ -4,9 +4,10 @@
 //! Nørsett & Wanner, *Solving ODEs I*, §III.1 for the classical method).
 //!
 //! Write `ẋ = L x + N(t, x)` with `L` the part integrated exactly: the structural oscillator pairs
-//! `ÿᵢ + 2ζᵢωᵢẏᵢ + ωᵢ²yᵢ` (as in [`super::integrator`]) and a diagonal `dⱼ xⱼ` for every other
+//! `ÿᵢ + 2ζᵢωᵢẏᵢ + ωᵢ²yᵢ` (as in [`super::integrator`]), a diagonal `dⱼ xⱼ` for every other
 //! state with a fast linear lag ([`OdeSystem::decay_rates`]: the indicial lags of the strips,
-//! whose rates `λV` set the step, and the downwash delay lines). With `pₙ(t)` the cubic through
+//! whose rates `λV` set the step) and the system's other fast 2 × 2 blocks
+//! ([`OdeSystem::linear_blocks`]: the Padé sections of the downwash delay lines). With `pₙ(t)` the cubic through
 //! `Nₙ₋ⱼ = N(tₙ₋ⱼ, xₙ₋ⱼ)`, `j = 0..3`, one step is the variation-of-constants formula with `N`
 //! replaced by `pₙ`:
 //!
@@ -22,7 +23,7 @@
 //! The explicit part only carries the coupling `N` (aerodynamic and thrust forces, the lags'
 //! inputs).
 //!
-//! `L`'s lag rates are frozen when the method starts (and when the caller asks, see
+//! `L`'s lag rates and blocks are frozen when the method starts (and when the caller asks, see
 //! [`Ab4::restart`]); their change with airspeed is part of `N`. The first three steps after a
 //! (re)start are taken by the fourth-order Lawson RK4 of [`super::integrator`] reusing
 //! `f(tₙ, xₙ)`, which fills the history. A caller that changes the state between steps must
@@ -30,7 +31,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops over several equal-length vectors
 
-use super::integrator::{finish_step, OdeSystem, Oscillator, Rk4};
+use super::integrator::{finish_step, LinearBlock, OdeSystem, Oscillator, Rk4};
 use crate::error::AircraftError;
 use nalgebra::{Matrix2, Vector2};
 
@@ -73,7 +74,7 @@ where
     out.expect("eight nodes")
 }
 
-/// One oscillator pair with `L`, `e^{hL}` and the weights `Wⱼ`.
+/// One 2 × 2 block of `L` with `e^{hL}` and the weights `Wⱼ`.
 #[derive(Debug, Clone, Copy)]
 struct Pair {
     pos: usize,
@@ -83,13 +84,29 @@ struct Pair {
     w: [Matrix2<f64>; 4],
 }
 
+impl Pair {
+    fn new(b: &LinearBlock, h: f64) -> Self {
+        Self {
+            pos: b.a,
+            vel: b.b,
+            l: b.l,
+            e: (b.l * h).exp(),
+            w: weights(h, |tau| (b.l * tau).exp()),
+        }
+    }
+}
+
 /// Exponential Adams–Bashforth 4 with an RK4 starter (see the module docs). Scratch space is
 /// allocated once; a step does not allocate.
 #[derive(Debug, Clone)]
 pub struct Ab4 {
     /// Step (s).
     pub dt: f64,
+    /// The oscillator pairs (the first `n_osc`) and the system's frozen blocks.
     pairs: Vec<Pair>,
+    n_osc: usize,
+    /// Scratch for the system's blocks.
+    blocks: Vec<LinearBlock>,
     /// Diagonal rates `dᵢ` (1/s, zero outside the lags and on the oscillator pairs).
     decay: Vec<f64>,
     /// `e^{h dᵢ}`.
@@ -114,22 +131,12 @@ impl Ab4 {
     /// The method for `n` states with step `dt` (s), the oscillator pairs `osc` integrated
     /// exactly.
     pub fn new(n: usize, dt: f64, osc: &[Oscillator]) -> Self {
-        let pairs = osc
-            .iter()
-            .map(|o| {
-                let l = o.matrix();
-                Pair {
-                    pos: o.pos,
-                    vel: o.vel,
-                    l,
-                    e: (l * dt).exp(),
-                    w: weights(dt, |tau| (l * tau).exp()),
-                }
-            })
-            .collect();
+        let pairs = osc.iter().map(|o| Pair::new(&o.block(), dt)).collect();
         Self {
             dt,
             pairs,
+            n_osc: osc.len(),
+            blocks: Vec::new(),
             decay: vec![0.0; n],
             e: vec![1.0; n],
             w: std::array::from_fn(|_| vec![0.0; n]),
@@ -196,10 +203,16 @@ impl Ab4 {
         Ok(())
     }
 
-    /// Take the lag rates of `sys` at its last evaluation, with their propagators and weights.
+    /// Take the lag rates and blocks of `sys` at its last evaluation, with their propagators and
+    /// weights.
     fn freeze_rates<S: OdeSystem>(&mut self, sys: &S) {
         let h = self.dt;
         sys.decay_rates(&mut self.decay);
+        sys.linear_blocks(&mut self.blocks);
+        self.pairs.truncate(self.n_osc);
+        self.pairs
+            .extend(self.blocks.iter().map(|b| Pair::new(b, h)));
+        self.pair_new.resize(self.pairs.len(), [0.0; 2]);
         for p in &self.pairs {
             self.decay[p.pos] = 0.0;
             self.decay[p.vel] = 0.0;

@@ -48,6 +48,15 @@ impl Oscillator {
         let w = self.omega_rad_s;
         Matrix2::new(0.0, 1.0, -w * w, -2.0 * self.damping_ratio * w)
     }
+
+    /// The oscillator as a [`LinearBlock`] on `(y, ẏ)`.
+    pub fn block(&self) -> LinearBlock {
+        LinearBlock {
+            a: self.pos,
+            b: self.vel,
+            l: self.matrix(),
+        }
+    }
 }
 
 /// A first-order system `ẋ = f(t, x)` the integrator can advance.
@@ -68,12 +77,28 @@ pub trait OdeSystem {
     fn state_name(&self, i: usize) -> String {
         format!("x{i}")
     }
-    /// Diagonal linear part near the state of the last [`Self::rhs`] call, for integrating-factor
+    /// Diagonal linear part near the state of the last [`Self::rhs`] call, for exponential
     /// methods: `d[i]` such that `∂fᵢ/∂xᵢ ≈ dᵢ` for the fast linear lags (zero for states
     /// without one, the default).
     fn decay_rates(&self, d: &mut [f64]) {
         d.fill(0.0);
     }
+    /// Fast linear 2 × 2 blocks near the state of the last [`Self::rhs`] call, for exponential
+    /// methods (none by default; replaces the contents of `blocks`).
+    fn linear_blocks(&self, blocks: &mut Vec<LinearBlock>) {
+        blocks.clear();
+    }
+}
+
+/// A 2 × 2 block `L` of a system's linear part: `(ẋ_a, ẋ_b) = L (x_a, x_b) + …`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearBlock {
+    /// Index of the first state.
+    pub a: usize,
+    /// Index of the second state.
+    pub b: usize,
+    /// The block.
+    pub l: Matrix2<f64>,
 }
 
 /// One oscillator pair with its precomputed propagators `E(h/2)` and `E(h)`.

@@ -25,5 +25,5 @@ pub mod shapes;
 pub mod simulation;
 pub mod state;
 
-pub use integrator::{OdeSystem, Oscillator, Rk4};
+pub use integrator::{LinearBlock, OdeSystem, Oscillator, Rk4};
 pub use state::StateLayout;

@@ -16,7 +16,7 @@
 
 use super::adams::Ab4;
 use super::gust::GustField;
-use super::integrator::{OdeSystem, Rk4};
+use super::integrator::{LinearBlock, OdeSystem, Rk4};
 use super::quaternion;
 use super::rigid::{cross, dot};
 use crate::error::AircraftError;
@@ -99,6 +99,9 @@ impl<G: GustField + ?Sized> OdeSystem for ModelSystem<'_, G> {
     }
     fn decay_rates(&self, d: &mut [f64]) {
         self.model.decay_rates(d);
+    }
+    fn linear_blocks(&self, blocks: &mut Vec<LinearBlock>) {
+        self.model.linear_blocks(blocks);
     }
 }
 
