@@ -74,6 +74,45 @@ where
     out.expect("eight nodes")
 }
 
+/// States per chunk of the coefficient and history arrays.
+const CHUNK: usize = 8;
+
+/// `dᵢ`, `e^{h dᵢ}` and `Wⱼ` of [`CHUNK`] diagonal states, contiguous: the update streams one
+/// array of these, one of history chunks, `f` and `x` (four streams instead of thirteen separate
+/// arrays, which left the loop waiting on memory).
+#[derive(Debug, Clone, Copy, Default)]
+struct Coefficients {
+    d: [f64; CHUNK],
+    e: [f64; CHUNK],
+    w: [[f64; CHUNK]; 4],
+}
+
+/// One chunk of the step: `Nₙ = f − d xₙ` into history slot `slot[0]` and, with a `full`
+/// history, `xₙ₊₁ = e xₙ + Σⱼ Wⱼ Nₙ₋ⱼ`.
+#[inline(always)]
+fn chunk_update(
+    full: bool,
+    x: &mut [f64; CHUNK],
+    f: &[f64; CHUNK],
+    c: &Coefficients,
+    h: &mut [[f64; CHUNK]; 4],
+    slot: [usize; 4],
+) {
+    let mut n0 = [0.0; CHUNK];
+    for l in 0..CHUNK {
+        n0[l] = f[l] - c.d[l] * x[l];
+    }
+    h[slot[0]] = n0;
+    if full {
+        let (n1, n2, n3) = (&h[slot[1]], &h[slot[2]], &h[slot[3]]);
+        for l in 0..CHUNK {
+            x[l] = c.e[l] * x[l]
+                + ((c.w[0][l] * n0[l] + c.w[1][l] * n1[l])
+                    + (c.w[2][l] * n2[l] + c.w[3][l] * n3[l]));
+        }
+    }
+}
+
 /// One 2 × 2 block of `L` with `e^{hL}` and the weights `Wⱼ`.
 #[derive(Debug, Clone, Copy)]
 struct Pair {
@@ -109,12 +148,10 @@ pub struct Ab4 {
     blocks: Vec<LinearBlock>,
     /// Diagonal rates `dᵢ` (1/s, zero outside the lags and on the oscillator pairs).
     decay: Vec<f64>,
-    /// `e^{h dᵢ}`.
-    e: Vec<f64>,
-    /// The weights `Wⱼ` of the diagonal states.
-    w: [Vec<f64>; 4],
-    /// `N` at the last four steps, newest at `hist[head]`.
-    hist: [Vec<f64>; 4],
+    /// `dᵢ`, `e^{h dᵢ}` and the weights `Wⱼ` of the diagonal states, by chunks of [`CHUNK`].
+    coef: Vec<Coefficients>,
+    /// `N` at the last four steps by chunks of [`CHUNK`], newest in slot `head` of each.
+    hist: Vec<[[f64; CHUNK]; 4]>,
     head: usize,
     /// Valid history entries (0 after a restart).
     filled: usize,
@@ -122,8 +159,8 @@ pub struct Ab4 {
     refreeze: bool,
     /// `f(tₙ, xₙ)`.
     f: Vec<f64>,
-    /// New values of the oscillator pairs during an update.
-    pair_new: Vec<[f64; 2]>,
+    /// `xₙ` of the pairs during a step.
+    pair_x: Vec<Vector2<f64>>,
     starter: Rk4,
 }
 
@@ -138,14 +175,13 @@ impl Ab4 {
             n_osc: osc.len(),
             blocks: Vec::new(),
             decay: vec![0.0; n],
-            e: vec![1.0; n],
-            w: std::array::from_fn(|_| vec![0.0; n]),
-            hist: std::array::from_fn(|_| vec![0.0; n]),
+            coef: vec![Coefficients::default(); n.div_ceil(CHUNK)],
+            hist: vec![[[0.0; CHUNK]; 4]; n.div_ceil(CHUNK)],
             head: 0,
             filled: 0,
             refreeze: true,
             f: vec![0.0; n],
-            pair_new: vec![[0.0; 2]; osc.len()],
+            pair_x: vec![Vector2::zeros(); osc.len()],
             starter: Rk4::new(n, dt).with_oscillators(osc),
         }
     }
@@ -182,25 +218,53 @@ impl Ab4 {
         if self.refreeze {
             self.freeze_rates(sys);
         }
-        // Nₙ = f − L xₙ into the history.
-        self.head = (self.head + 3) % 4;
-        let nn = &mut self.hist[self.head];
-        for ((ni, &fi), (&di, &xi)) in nn.iter_mut().zip(&self.f).zip(self.decay.iter().zip(&*x)) {
-            *ni = fi - di * xi;
-        }
-        for p in &self.pairs {
-            let (y, v) = (x[p.pos], x[p.vel]);
-            nn[p.pos] = self.f[p.pos] - (p.l[(0, 0)] * y + p.l[(0, 1)] * v);
-            nn[p.vel] = self.f[p.vel] - (p.l[(1, 0)] * y + p.l[(1, 1)] * v);
-        }
+        // The history is full with this step's Nₙ: one pass computes Nₙ = f − d xₙ and the
+        // update of the diagonal states (the pairs are redone from their saved xₙ below).
+        let full = self.filled >= 3;
         self.filled = (self.filled + 1).min(4);
-        if self.filled < 4 {
-            self.starter.step_from(sys, t, x, &self.f)?;
-        } else {
-            self.adams(x);
-            finish_step(sys, t + h, x)?;
+        self.head = (self.head + 3) % 4;
+        for (p, s) in self.pairs.iter().zip(self.pair_x.iter_mut()) {
+            *s = Vector2::new(x[p.pos], x[p.vel]);
         }
-        Ok(())
+        // History slots of Nₙ, Nₙ₋₁, Nₙ₋₂, Nₙ₋₃.
+        let slot: [usize; 4] = std::array::from_fn(|j| (self.head + j) % 4);
+        let f = &self.f[..];
+        let states = x.chunks_mut(CHUNK).zip(f.chunks(CHUNK));
+        for ((xc, fc), (cf, hc)) in states.zip(self.coef.iter().zip(self.hist.iter_mut())) {
+            if let (Ok(xc), Ok(fc)) = (
+                <&mut [f64; CHUNK]>::try_from(&mut *xc),
+                <&[f64; CHUNK]>::try_from(fc),
+            ) {
+                // A whole chunk: fixed-length arrays, the lane loop vectorises.
+                chunk_update(full, xc, fc, cf, hc, slot);
+            } else {
+                let mut xp = [0.0; CHUNK];
+                let mut fp = [0.0; CHUNK];
+                xp[..xc.len()].copy_from_slice(xc);
+                fp[..fc.len()].copy_from_slice(fc);
+                chunk_update(full, &mut xp, &fp, cf, hc, slot);
+                let m = xc.len();
+                xc.copy_from_slice(&xp[..m]);
+            }
+        }
+        let hist = &mut self.hist;
+        for (p, y) in self.pairs.iter().zip(&self.pair_x) {
+            let np = Vector2::new(f[p.pos], f[p.vel]) - p.l * y;
+            hist[p.pos / CHUNK][slot[0]][p.pos % CHUNK] = np[0];
+            hist[p.vel / CHUNK][slot[0]][p.vel % CHUNK] = np[1];
+        }
+        if !full {
+            return self.starter.step_from(sys, t, x, &self.f);
+        }
+        for (p, y) in self.pairs.iter().zip(&self.pair_x) {
+            let mut s = p.e * y;
+            for (wj, &sj) in p.w.iter().zip(&slot) {
+                let nj = |i: usize| hist[i / CHUNK][sj][i % CHUNK];
+                s += wj * Vector2::new(nj(p.pos), nj(p.vel));
+            }
+            (x[p.pos], x[p.vel]) = (s[0], s[1]);
+        }
+        finish_step(sys, t + h, x)
     }
 
     /// Take the lag rates and blocks of `sys` at its last evaluation, with their propagators and
@@ -212,52 +276,21 @@ impl Ab4 {
         self.pairs.truncate(self.n_osc);
         self.pairs
             .extend(self.blocks.iter().map(|b| Pair::new(b, h)));
-        self.pair_new.resize(self.pairs.len(), [0.0; 2]);
+        self.pair_x.resize(self.pairs.len(), Vector2::zeros());
         for p in &self.pairs {
             self.decay[p.pos] = 0.0;
             self.decay[p.vel] = 0.0;
         }
         for (i, &d) in self.decay.iter().enumerate() {
-            self.e[i] = (h * d).exp();
-            let w = weights(h, |tau| (tau * d).exp());
-            for j in 0..4 {
-                self.w[j][i] = w[j];
+            let c = &mut self.coef[i / CHUNK];
+            let l = i % CHUNK;
+            c.d[l] = d;
+            c.e[l] = (h * d).exp();
+            for (cw, w) in c.w.iter_mut().zip(weights(h, |tau| (tau * d).exp())) {
+                cw[l] = w;
             }
         }
         self.refreeze = false;
-    }
-
-    /// The exponential Adams–Bashforth update of `x` from the full history.
-    #[inline(always)]
-    fn adams(&mut self, x: &mut [f64]) {
-        let n: [&[f64]; 4] = std::array::from_fn(|j| &self.hist[(self.head + j) % 4][..]);
-        // Oscillator pairs first (from xₙ), written after the diagonal loop.
-        for (p, out) in self.pairs.iter().zip(self.pair_new.iter_mut()) {
-            let (a, b) = (p.pos, p.vel);
-            let mut s = p.e * Vector2::new(x[a], x[b]);
-            for j in 0..4 {
-                s += p.w[j] * Vector2::new(n[j][a], n[j][b]);
-            }
-            *out = [s[0], s[1]];
-        }
-        // Every slice of the state's length: the loop has no bounds checks and vectorises.
-        let len = x.len();
-        let (w0, w1, w2, w3) = (
-            &self.w[0][..len],
-            &self.w[1][..len],
-            &self.w[2][..len],
-            &self.w[3][..len],
-        );
-        let (n0, n1, n2, n3) = (&n[0][..len], &n[1][..len], &n[2][..len], &n[3][..len]);
-        let e = &self.e[..len];
-        for i in 0..len {
-            x[i] =
-                e[i] * x[i] + ((w0[i] * n0[i] + w1[i] * n1[i]) + (w2[i] * n2[i] + w3[i] * n3[i]));
-        }
-        for (p, v) in self.pairs.iter().zip(&self.pair_new) {
-            x[p.pos] = v[0];
-            x[p.vel] = v[1];
-        }
     }
 }
 
