@@ -1,9 +1,11 @@
 //! 60 s of simulated flight of the full flexible aircraft (12 modes, all aerodynamic states,
 //! four engines) from trim at M 0.6 / 12 000 ft / 290 t, with an elevator doublet and a 1 − cos
-//! gust, RK4 at the model's default step. Target: < 0.1 s wall on one core (600× real time).
+//! gust, at the model's default step: the default exponential Adams–Bashforth 4 (one model
+//! evaluation per step) and, for comparison, the Lawson RK4 (four). Target: < 0.1 s wall on one
+//! core (600× real time).
 
 use aircraft::dynamics::gust::{OneMinusCosine, PathLine};
-use aircraft::dynamics::simulation::{default_step, Simulation};
+use aircraft::dynamics::simulation::{default_step, Method, Simulation};
 use aircraft::model::Controls;
 use aircraft::trim::trimmed_table_1;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -59,6 +61,14 @@ fn bench(c: &mut Criterion) {
     g.bench_function("simulate_60s_full_model", |b| {
         b.iter(|| {
             let mut s = sim0.clone();
+            run_60s(&mut s, &u0, &gust);
+            s.x()[0]
+        })
+    });
+    let rk4 = sim0.clone().with_method(Method::Rk4);
+    g.bench_function("simulate_60s_full_model_rk4", |b| {
+        b.iter(|| {
+            let mut s = rk4.clone();
             run_60s(&mut s, &u0, &gust);
             s.x()[0]
         })

@@ -5,11 +5,14 @@ use aircraft::dynamics::gust::{GustField, NoGust, OneMinusCosine, PathLine};
 use aircraft::dynamics::simulation::{default_step, Method, Simulation};
 use aircraft::loads::{LoadsRecovery, SectionLoads};
 use aircraft::model::Controls;
+use aircraft::model::{FlexibleAircraft, ModelOptions};
 use aircraft::structure::Component;
-use aircraft::trim::trimmed_table_1;
+use aircraft::trim::{trim, trimmed_table_1, FlightPoint, TrimOptions, TrimResult};
+use aircraft::AircraftConfig;
 
 /// Right-wing root bending (N·m) and pilot-station load factor every `every` steps of a
-/// `t_end` s run by `method` at step `dt`, with an elevator input `de(t)` (rad) and `gust`.
+/// `t_end` s run by `method` at step `dt` from the Table 1 trim, with an elevator input `de(t)`
+/// (rad) and `gust`.
 fn history(
     method: Method,
     dt: f64,
@@ -19,6 +22,18 @@ fn history(
     gust: &dyn GustField,
 ) -> Vec<[f64; 2]> {
     let (m, t) = trimmed_table_1().unwrap();
+    history_from(m, &t, method, (dt, t_end, every), de, gust)
+}
+
+/// [`history`] from the trim `t` of model `m`; `(dt, t_end, every)`.
+fn history_from(
+    m: FlexibleAircraft,
+    t: &TrimResult,
+    method: Method,
+    (dt, t_end, every): (f64, f64, usize),
+    de: impl Fn(f64) -> f64,
+    gust: &dyn GustField,
+) -> Vec<[f64; 2]> {
     let mut rec = LoadsRecovery::new(&m).unwrap();
     let root = rec.root(Component::WingRight).unwrap();
     let mut fs = vec![SectionLoads::default(); rec.n_stations()];
@@ -150,4 +165,30 @@ fn set_state_restarts_the_history() {
     }
     assert_eq!(b.x(), c.x());
     assert!(b.set_state(0.0, &[0.0; 3]).is_err());
+}
+
+/// Long run at the highest dynamic pressure of the checked envelope (M 0.8 at 10 000 ft,
+/// q ≈ 30 kPa, above V_D): an elevator doublet and then 30 s of free response, AB4 at the
+/// default step against RK4 at the same step. A mode the multistep method made unstable would
+/// grow by orders of magnitude over the 6 000 steps; the two stay within 1e-4 of the response
+/// range.
+#[test]
+fn long_run_at_high_dynamic_pressure_stays_with_rk4() {
+    let fp = FlightPoint {
+        mach: 0.8,
+        alt_m: 10_000.0 * 0.3048,
+    };
+    let opts = ModelOptions {
+        mass_kg: Some(290_000.0),
+        ..Default::default()
+    };
+    let mut m = FlexibleAircraft::new(&AircraftConfig::default_aircraft(), fp.mach, opts).unwrap();
+    let t = trim(&mut m, &fp, &TrimOptions::default()).unwrap();
+    let h = default_step(&m, t.tas_m_s);
+    let de = |t: f64| if (0.5..1.0).contains(&t) { -0.01 } else { 0.0 };
+    let run = (h, 30.0, 20);
+    let rk = history_from(m.clone(), &t, Method::Rk4, run, de, &NoGust);
+    let ab = history_from(m, &t, Method::Ab4, run, de, &NoGust);
+    let e = relative_error(&ab, &rk);
+    assert!(e[0] < 1e-4 && e[1] < 1e-4, "errors {e:?}");
 }
