@@ -25,7 +25,7 @@ use crate::dynamics::gust::GustField;
 use crate::dynamics::modal::ModalDynamics;
 use crate::dynamics::quaternion;
 use crate::dynamics::rigid::{cross, dot, RigidBody, G0};
-use crate::dynamics::shapes::{round_shape, ElementShapes, Kernel};
+use crate::dynamics::shapes::{ElementShapes, Kernel};
 use crate::dynamics::{LinearBlock, StateLayout};
 use crate::error::AircraftError;
 use crate::propulsion::Propulsion;
@@ -136,8 +136,7 @@ pub struct FlexibleAircraft {
     pub aero: Option<AeroModel>,
     /// Attachment of every aerodynamic element (strip, body segment, nacelle) to the structure.
     pub strip_points: Vec<Attachment>,
-    /// Mode shapes at the aerodynamic elements' reference points: `[strip · n_modes + mode]`,
-    /// rounded to `f32` ([`round_shape`], relative ≤ 6e-8): the values the products use.
+    /// Mode shapes at the aerodynamic elements' reference points: `[strip · n_modes + mode]`.
     pub strip_shapes: Vec<[f64; 6]>,
     /// The same shapes as blocked matrices for the elastic kinematics and modal projection.
     shapes: ElementShapes,
@@ -324,11 +323,11 @@ impl FlexibleAircraft {
                             attach_m: ep.attach_m,
                         });
                         for i in 0..nm {
-                            strip_shapes.push(round_shape(rigid_link(
+                            strip_shapes.push(rigid_link(
                                 structure.shape(i, node),
                                 ep.attach_m,
                                 st.r_m,
-                            )));
+                            ));
                         }
                     }
                     None => {
@@ -339,8 +338,7 @@ impl FlexibleAircraft {
                             attach_m: ap.point_m,
                         });
                         for i in 0..nm {
-                            let shape = structure.shape_at(i, st.component, st.r_m)?;
-                            strip_shapes.push(round_shape(shape));
+                            strip_shapes.push(structure.shape_at(i, st.component, st.r_m)?);
                         }
                     }
                 }

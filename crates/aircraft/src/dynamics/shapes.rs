@@ -17,15 +17,6 @@
 //! accumulators in registers and vectorise across the lanes. The products cost
 //! `O(3 n · nm)` multiply–adds and allocate nothing.
 //!
-//! The shapes are stored in single precision (one mode's `U` and `Θ` lanes of a chunk fill one
-//! 64-byte cache line; 75 elements × 12 modes take 23 KB instead of 46 KB, small enough for the
-//! matrix both products stream every right-hand side to stay in a 32 KB L1 cache) and every loaded lane is widened
-//! exactly to `f64` before the same `f64` multiply–adds: the products are those of the shapes
-//! rounded to `f32` (relative error ≤ 2⁻²⁴ ≈ 6e-8, far below the accuracy of the 40-node
-//! finite-element model the shapes come from; mass-orthonormality relations evaluated with the
-//! rounded shapes hold to ~1e-7), computed in `f64`. [`round_shape`] performs that rounding, so
-//! a caller that keeps the rounded shapes has exactly the values the products use.
-//!
 //! Three implementations, chosen at run time ([`Kernel::detect`]): portable loops; AVX2 + FMA
 //! (a chunk as two 256-bit halves); AVX-512F (a chunk as one 512-bit vector). The two vector
 //! kernels perform the same fused multiply–adds in the same order on every lane and the same
@@ -35,21 +26,10 @@
 /// Lanes per chunk (one 512-bit vector, or two 256-bit vectors, of `f64`).
 pub const LANES: usize = 8;
 
-/// One chunk's lanes of one mode, single precision.
-#[derive(Debug, Clone, Copy, Default)]
-#[repr(C)]
-struct Lane([f32; LANES]);
-
-/// One mode's translation and rotation lanes of a chunk (one cache line).
+/// One chunk's lanes of one mode (aligned to a cache line).
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(64))]
-struct Pair([Lane; 2]);
-
-/// A mode shape `[u (3), θ (3)]` rounded to the nearest `f32` in every component: the values
-/// the products of [`ElementShapes`] use (relative change ≤ 2⁻²⁴ ≈ 6e-8 per component).
-pub fn round_shape(shape: [f64; 6]) -> [f64; 6] {
-    shape.map(|c| f64::from(c as f32))
-}
+struct Lane([f64; LANES]);
 
 /// `((l₀ + l₁) + (l₂ + l₃)) + ((l₄ + l₅) + (l₆ + l₇))`: the reduction every kernel uses.
 #[inline(always)]
@@ -100,28 +80,26 @@ pub struct ElementShapes {
     n_modes: usize,
     n_lanes: usize,
     /// `[chunk · n_modes + mode] = [U lanes, Θ lanes]`.
-    data: Vec<Pair>,
+    data: Vec<[Lane; 2]>,
     /// The kernel detected at construction (re-checked before every vector call).
     kernel: Kernel,
 }
 
 impl ElementShapes {
-    /// From per-element, per-mode shapes `shapes[k · n_modes + i] = [u (3), θ (3)]`, each
-    /// component rounded to the nearest `f32` (exact for shapes already passed through
-    /// [`round_shape`]).
+    /// From per-element, per-mode shapes `shapes[k · n_modes + i] = [u (3), θ (3)]`.
     pub fn new(shapes: &[[f64; 6]], n_elements: usize, n_modes: usize) -> Self {
         let n4 = crate::aero::kernel::padded(n_elements);
         let n_lanes = 3 * n4;
         let n_chunks = n_lanes.div_ceil(LANES);
-        let mut data = vec![Pair::default(); n_chunks * n_modes];
+        let mut data = vec![[Lane::default(); 2]; n_chunks * n_modes];
         for k in 0..n_elements {
             for i in 0..n_modes {
                 let s = shapes[k * n_modes + i];
                 for a in 0..3 {
                     let j = a * n4 + k;
-                    let d = &mut data[(j / LANES) * n_modes + i].0;
-                    d[0].0[j % LANES] = s[a] as f32;
-                    d[1].0[j % LANES] = s[3 + a] as f32;
+                    let d = &mut data[(j / LANES) * n_modes + i];
+                    d[0].0[j % LANES] = s[a];
+                    d[1].0[j % LANES] = s[3 + a];
                 }
             }
         }
@@ -202,12 +180,11 @@ impl ElementShapes {
             .zip(rate.as_chunks_mut::<LANES>().0);
         for (block, ((r, v), w)) in self.data.chunks_exact(nm.max(1)).zip(outs) {
             let (mut rr, mut vv, mut ww) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for (Pair([u, th]), (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
+            for ([u, th], (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
                 for l in 0..LANES {
-                    let (u, th) = (f64::from(u.0[l]), f64::from(th.0[l]));
-                    rr[l] += a * th;
-                    vv[l] += b * u;
-                    ww[l] += b * th;
+                    rr[l] += a * th.0[l];
+                    vv[l] += b * u.0[l];
+                    ww[l] += b * th.0[l];
                 }
             }
             (*r, *v, *w) = (rr, vv, ww);
@@ -248,9 +225,9 @@ impl ElementShapes {
         for (i, qi) in q.iter_mut().enumerate() {
             let mut acc = [0.0; LANES];
             for ((f, m), block) in lanes.clone().zip(self.data.chunks_exact(nm)) {
-                let Pair([u, th]) = &block[i];
+                let [u, th] = &block[i];
                 for l in 0..LANES {
-                    acc[l] += f64::from(u.0[l]) * f[l] + f64::from(th.0[l]) * m[l];
+                    acc[l] += u.0[l] * f[l] + th.0[l] * m[l];
                 }
             }
             *qi += sum8(&acc);
@@ -261,10 +238,10 @@ impl ElementShapes {
 /// The products with 256-bit AVX2/FMA intrinsics: a chunk as two halves.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{sum8, Lane, Pair, LANES};
+    use super::{sum8, Lane, LANES};
     use std::arch::x86_64::{
-        __m256d, _mm256_cvtps_pd, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd,
-        _mm256_setzero_pd, _mm256_storeu_pd, _mm_loadu_ps,
+        __m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_setzero_pd,
+        _mm256_storeu_pd,
     };
 
     /// Lanes `4h .. 4h + 4` of `a` (`h` = 0 or 1).
@@ -274,15 +251,6 @@ mod avx2 {
         // SAFETY: `p` points to four readable f64 (the slice above; unaligned load).
         // Only called from this module's `#[target_feature(enable = "avx2")]` functions.
         unsafe { _mm256_loadu_pd(p) }
-    }
-
-    /// Lanes `4h .. 4h + 4` of the shape lanes `a`, widened exactly to `f64`.
-    #[inline(always)]
-    fn shape_half(a: &Lane, h: usize) -> __m256d {
-        let p = a.0[4 * h..4 * h + 4].as_ptr();
-        // SAFETY: `p` points to four readable f32 (the slice above; unaligned load).
-        // Only called from this module's `#[target_feature(enable = "avx2")]` functions.
-        unsafe { _mm256_cvtps_pd(_mm_loadu_ps(p)) }
     }
 
     /// Store `v` into lanes `4h .. 4h + 4` of `out`.
@@ -298,7 +266,7 @@ mod avx2 {
 
     /// See [`super::ElementShapes::kinematics`]; outputs have `LANES · data.len() / nm` entries.
     #[target_feature(enable = "avx2,fma")]
-    pub fn kinematics(data: &[Pair], nm: usize, eta: &[f64], eta_dot: &[f64], out: Out) {
+    pub fn kinematics(data: &[[Lane; 2]], nm: usize, eta: &[f64], eta_dot: &[f64], out: Out) {
         let (rot, vel, rate) = out;
         let outs = rot
             .as_chunks_mut::<LANES>()
@@ -309,13 +277,13 @@ mod avx2 {
         for (block, ((r, v), w)) in data.chunks_exact(nm.max(1)).zip(outs) {
             let z = _mm256_setzero_pd();
             let (mut r0, mut r1, mut v0, mut v1, mut w0, mut w1) = (z, z, z, z, z, z);
-            for (Pair([u, th]), (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
+            for ([u, th], (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
                 let (a, b) = (_mm256_set1_pd(a), _mm256_set1_pd(b));
-                let (t0, t1) = (shape_half(th, 0), shape_half(th, 1));
+                let (t0, t1) = (half(&th.0, 0), half(&th.0, 1));
                 r0 = _mm256_fmadd_pd(a, t0, r0);
                 r1 = _mm256_fmadd_pd(a, t1, r1);
-                v0 = _mm256_fmadd_pd(b, shape_half(u, 0), v0);
-                v1 = _mm256_fmadd_pd(b, shape_half(u, 1), v1);
+                v0 = _mm256_fmadd_pd(b, half(&u.0, 0), v0);
+                v1 = _mm256_fmadd_pd(b, half(&u.0, 1), v1);
                 w0 = _mm256_fmadd_pd(b, t0, w0);
                 w1 = _mm256_fmadd_pd(b, t1, w1);
             }
@@ -331,7 +299,7 @@ mod avx2 {
     /// See [`super::ElementShapes::project`]; `force`, `moment` have `LANES · data.len() / nm`
     /// entries, `q` has `nm`.
     #[target_feature(enable = "avx2,fma")]
-    pub fn project(data: &[Pair], nm: usize, force: &[f64], moment: &[f64], q: &mut [f64]) {
+    pub fn project(data: &[[Lane; 2]], nm: usize, force: &[f64], moment: &[f64], q: &mut [f64]) {
         let mut g = 0;
         while g + 4 <= nm {
             group::<4>(data, nm, g, force, moment, q);
@@ -346,7 +314,7 @@ mod avx2 {
     /// Modes `g..g + G` of [`project`].
     #[target_feature(enable = "avx2,fma")]
     fn group<const G: usize>(
-        data: &[Pair],
+        data: &[[Lane; 2]],
         nm: usize,
         g: usize,
         force: &[f64],
@@ -360,9 +328,9 @@ mod avx2 {
             for h in 0..2 {
                 let (f, m) = (half(f, h), half(m, h));
                 for (j, a) in acc.iter_mut().enumerate() {
-                    let Pair([u, th]) = &block[g + j];
-                    let t = _mm256_fmadd_pd(shape_half(th, h), m, a[h]);
-                    a[h] = _mm256_fmadd_pd(shape_half(u, h), f, t);
+                    let [u, th] = &block[g + j];
+                    let t = _mm256_fmadd_pd(half(&th.0, h), m, a[h]);
+                    a[h] = _mm256_fmadd_pd(half(&u.0, h), f, t);
                 }
             }
         }
@@ -379,10 +347,10 @@ mod avx2 {
 /// per lane as [`avx2`].
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
-    use super::{sum8, Lane, Pair, LANES};
+    use super::{sum8, Lane, LANES};
     use std::arch::x86_64::{
-        __m512d, _mm256_loadu_ps, _mm512_cvtps_pd, _mm512_fmadd_pd, _mm512_loadu_pd,
-        _mm512_set1_pd, _mm512_setzero_pd, _mm512_storeu_pd,
+        __m512d, _mm512_fmadd_pd, _mm512_loadu_pd, _mm512_set1_pd, _mm512_setzero_pd,
+        _mm512_storeu_pd,
     };
 
     #[inline(always)]
@@ -390,14 +358,6 @@ mod avx512 {
         // SAFETY: `a` is eight readable f64 (unaligned load).
         // Only called from this module's `#[target_feature(enable = "avx512f")]` functions.
         unsafe { _mm512_loadu_pd(a.as_ptr()) }
-    }
-
-    /// The shape lanes `a`, widened exactly to `f64`.
-    #[inline(always)]
-    fn load_shape(a: &Lane) -> __m512d {
-        // SAFETY: `a` is eight readable f32 (unaligned load).
-        // Only called from this module's `#[target_feature(enable = "avx512f")]` functions.
-        unsafe { _mm512_cvtps_pd(_mm256_loadu_ps(a.0.as_ptr())) }
     }
 
     #[inline(always)]
@@ -411,7 +371,7 @@ mod avx512 {
 
     /// See [`super::ElementShapes::kinematics`].
     #[target_feature(enable = "avx512f")]
-    pub fn kinematics(data: &[Pair], nm: usize, eta: &[f64], eta_dot: &[f64], out: Out) {
+    pub fn kinematics(data: &[[Lane; 2]], nm: usize, eta: &[f64], eta_dot: &[f64], out: Out) {
         let (rot, vel, rate) = out;
         let outs = rot
             .as_chunks_mut::<LANES>()
@@ -422,11 +382,11 @@ mod avx512 {
         for (block, ((r, v), w)) in data.chunks_exact(nm.max(1)).zip(outs) {
             let z = _mm512_setzero_pd();
             let (mut rr, mut vv, mut ww) = (z, z, z);
-            for (Pair([u, th]), (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
+            for ([u, th], (&a, &b)) in block.iter().zip(eta.iter().zip(eta_dot)) {
                 let (a, b) = (_mm512_set1_pd(a), _mm512_set1_pd(b));
-                let t = load_shape(th);
+                let t = load(&th.0);
                 rr = _mm512_fmadd_pd(a, t, rr);
-                vv = _mm512_fmadd_pd(b, load_shape(u), vv);
+                vv = _mm512_fmadd_pd(b, load(&u.0), vv);
                 ww = _mm512_fmadd_pd(b, t, ww);
             }
             store(r, rr);
@@ -437,7 +397,7 @@ mod avx512 {
 
     /// See [`super::ElementShapes::project`].
     #[target_feature(enable = "avx512f")]
-    pub fn project(data: &[Pair], nm: usize, force: &[f64], moment: &[f64], q: &mut [f64]) {
+    pub fn project(data: &[[Lane; 2]], nm: usize, force: &[f64], moment: &[f64], q: &mut [f64]) {
         let mut g = 0;
         while g + 4 <= nm {
             group::<4>(data, nm, g, force, moment, q);
@@ -452,7 +412,7 @@ mod avx512 {
     /// Modes `g..g + G` of [`project`].
     #[target_feature(enable = "avx512f")]
     fn group<const G: usize>(
-        data: &[Pair],
+        data: &[[Lane; 2]],
         nm: usize,
         g: usize,
         force: &[f64],
@@ -465,9 +425,8 @@ mod avx512 {
         for ((f, m), block) in lanes.zip(data.chunks_exact(nm)) {
             let (f, m) = (load(f), load(m));
             for (j, a) in acc.iter_mut().enumerate() {
-                let Pair([u, th]) = &block[g + j];
-                let t = _mm512_fmadd_pd(load_shape(th), m, *a);
-                *a = _mm512_fmadd_pd(load_shape(u), f, t);
+                let [u, th] = &block[g + j];
+                *a = _mm512_fmadd_pd(load(&u.0), f, _mm512_fmadd_pd(load(&th.0), m, *a));
             }
         }
         for (j, a) in acc.iter().enumerate() {
@@ -482,19 +441,14 @@ mod avx512 {
 mod tests {
     use super::*;
 
-    /// Every available kernel against the plain sums of the shapes rounded by [`round_shape`]
-    /// (the matrix built from the unrounded shapes); the two vector kernels bit for bit.
+    /// Every available kernel against the plain sums; the two vector kernels bit for bit.
     #[test]
     fn products_match_the_plain_sums() {
         let (n, nm) = (7, 11);
-        let raw: Vec<[f64; 6]> = (0..n * nm)
+        let shapes: Vec<[f64; 6]> = (0..n * nm)
             .map(|z| std::array::from_fn(|a| ((z * 6 + a) as f64 * 0.37).sin()))
             .collect();
-        let s = ElementShapes::new(&raw, n, nm);
-        let shapes: Vec<[f64; 6]> = raw.iter().map(|&x| round_shape(x)).collect();
-        for (x, r) in raw.iter().flatten().zip(shapes.iter().flatten()) {
-            assert!((x - r).abs() <= x.abs() * 2f64.powi(-24) && round_shape([*r; 6])[0] == *r);
-        }
+        let s = ElementShapes::new(&shapes, n, nm);
         let np = s.padded_lanes();
         assert_eq!(np, 24);
         let n4 = 8;
