@@ -6,13 +6,18 @@
 //! `a·n₄ + k` (`n₄` the element count rounded up to a multiple of 4; padding lanes stay zero).
 //! A lifting strip is evaluated in three passes over the strips of a surface range:
 //!
-//! 1. [`LiftingTable::inputs`] — rotated section axes, `u_c`, `u_n`, `V_p`, `α`, `α_g`, `α_m`,
-//!    `q`, `α_c` (the `SectionInput` of [`super::indicial`]), four strips per block;
+//! 1. [`LiftingTable::inputs`] — rotated section axes, `u_c/V_p`, `u_n/V_p`, `V_p`, `1/|V|`,
+//!    `α`, `α_g`, `α_m`, `q`, `α_c` (the `SectionInput` of [`super::indicial`]), four strips
+//!    per block (the only divisions by a speed are the two reciprocals `1/V_p`, `1/|V|`);
 //! 2. [`LiftingTable::rates`] — the indicial state derivatives, `α_E`, `c_n,nc`, `c_m,unsteady`
 //!    and the attached-flow lift `a_i α_E` (a strip's eight states are contiguous: with AVX2,
 //!    four strips' states are transposed into one vector per state), then the stall limiter;
 //! 3. [`LiftingTable::loads`] — `c_m`, `c_d`, force and moment about the quarter chord, four
 //!    strips per block.
+//!
+//! A range whose length is not a multiple of the block is finished by one block over its last
+//! strips, overlapping the block before (each strip's results depend only on its own inputs, so
+//! the overlap writes the same values again).
 //!
 //! The bodies (fuselage segments and nacelles) are one more pass ([`BodyTable`]), and
 //! [`AeroWork::resultant`] sums the loads. Submodules: the pass-1/3 blocks (`kernel_blocks.rs`),
@@ -24,8 +29,9 @@
 //! The angle `α = atan2(−u_n, u_c)` uses [`atan2`], a branch-free form of the Cephes arctangent
 //! (error below 2 ulp against the C library's).
 //!
-//! The operations per strip and their order are those of the scalar formulas in
-//! [`super::strip`]; only `atan2` differs from the C library's, by rounding.
+//! The operations per strip are those of the scalar formulas in [`super::strip`], except that
+//! the speeds' reciprocals are formed once and multiplied (and `atan2` is not the C library's):
+//! the results differ from the scalar formulas' by rounding only.
 
 use super::indicial::{SectionIndicial, SectionInput, N_SECTION_STATES};
 use super::model::N_CONTROLS;
@@ -44,7 +50,7 @@ pub fn padded(n: usize) -> usize {
 
 /// `atan2(y, x)` (rad, in `[−π, π]`) without branches: the argument is reduced to
 /// `t = min(|x|,|y|)/max(|x|,|y|) ∈ [0, 1]`, then to `[0, 0.66]` with `(t − 1)/(t + 1)` above
-/// 0.66, and `atan` there is Cephes's rational approximation `t + t z P(z)/Q(z)`, `z = t²`
+/// 0.66 (formed as `(min − max)/(min + max)`: one division in all), and `atan` there is Cephes's rational approximation `t + t z P(z)/Q(z)`, `z = t²`
 /// (S. L. Moshier, *Methods and Programs for Mathematical Functions*, 1989; relative error
 /// ~1e-16). Quadrants follow from the signs and the ordering of `|x|`, `|y|`.
 #[inline(always)]
@@ -66,9 +72,10 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     const MOREBITS: f64 = 6.123_233_995_736_766e-17;
     let (ax, ay) = (x.abs(), y.abs());
     let (lo, hi) = (ax.min(ay), ax.max(ay));
-    let t = if hi > 0.0 { lo / hi } else { 0.0 };
-    let big = t > 0.66;
-    let r = if big { (t - 1.0) / (t + 1.0) } else { t };
+    // One division: `r = (lo − hi)/(lo + hi)` (= `(t − 1)/(t + 1)`) or `lo/hi`.
+    let big = lo > 0.66 * hi;
+    let (num, den) = if big { (lo - hi, lo + hi) } else { (lo, hi) };
+    let r = if hi > 0.0 { num / den } else { 0.0 };
     let z = r * r;
     let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
     let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
@@ -235,9 +242,10 @@ pub struct AeroWork {
     pub airspeed: Vec<f64>,
     // Lifting-strip intermediates.
     axes: [Vec<f64>; 9],
-    uc: Vec<f64>,
-    un: Vec<f64>,
+    uc_v: Vec<f64>,
+    un_v: Vec<f64>,
     vp: Vec<f64>,
+    inv_speed: Vec<f64>,
     alpha_c: Vec<f64>,
     alpha_g: Vec<f64>,
     alpha_m: Vec<f64>,
@@ -273,9 +281,10 @@ impl AeroWork {
             cl: v(n_lift),
             airspeed: v(n),
             axes: std::array::from_fn(|_| v(n_lift)),
-            uc: v(n_lift),
-            un: v(n_lift),
+            uc_v: v(n_lift),
+            un_v: v(n_lift),
             vp: v(n_lift),
+            inv_speed: v(n_lift),
             alpha_c: v(n_lift),
             alpha_g: v(n_lift),
             alpha_m: v(n_lift),
@@ -441,10 +450,11 @@ impl LiftingTable {
                 &mut w.alpha_g[s..e],
                 &mut w.alpha_m[s..e],
                 &mut w.q[s..e],
-                &mut w.uc[s..e],
-                &mut w.un[s..e],
+                &mut w.uc_v[s..e],
+                &mut w.un_v[s..e],
                 &mut w.vp[s..e],
                 &mut w.airspeed[s..e],
+                &mut w.inv_speed[s..e],
             ],
             axes: {
                 let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = &mut w.axes;
@@ -468,9 +478,15 @@ impl LiftingTable {
             inputs_block::<L>(j, &src, &mut out);
             j += L;
         }
-        while j < n {
-            inputs_block::<1>(j, &src, &mut out);
-            j += 1;
+        if j < n && n >= L {
+            // The last `L` strips as one block, overlapping the previous one (a strip's
+            // results depend on its own inputs only: recomputed, the same values).
+            inputs_block::<L>(n - L, &src, &mut out);
+        } else {
+            while j < n {
+                inputs_block::<1>(j, &src, &mut out);
+                j += 1;
+            }
         }
     }
 
@@ -597,9 +613,9 @@ impl LiftingTable {
             d_cm: &w.d_cm[s..e],
             d_cd: &w.d_cd[s..e],
             vp: &w.vp[s..e],
-            uc: &w.uc[s..e],
-            un: &w.un[s..e],
-            airspeed: &w.airspeed[s..e],
+            uc_v: &w.uc_v[s..e],
+            un_v: &w.un_v[s..e],
+            inv_speed: &w.inv_speed[s..e],
             cm0: &self.cm0[s..e],
             cd0: &self.cd0[s..e],
             k_ind: &self.k_induced[s..e],
@@ -626,9 +642,15 @@ impl LiftingTable {
             loads_block::<L>(j, rho, &src, &mut out);
             j += L;
         }
-        while j < n {
-            loads_block::<1>(j, rho, &src, &mut out);
-            j += 1;
+        if j < n && n >= L {
+            // The last `L` strips as one block, overlapping the previous one (a strip's
+            // results depend on its own inputs only: recomputed, the same values).
+            loads_block::<L>(n - L, rho, &src, &mut out);
+        } else {
+            while j < n {
+                loads_block::<1>(j, rho, &src, &mut out);
+                j += 1;
+            }
         }
     }
 }
@@ -656,8 +678,27 @@ mod tests {
         if !avx2_available() {
             return;
         }
-        // Two blocks of 8 (AVX-512), then a block of 4 and three single strips (AVX2).
-        let n = 23;
+        // 23: two blocks of 8 and one overlapping them (AVX-512), five blocks of 4 and one
+        // overlapping (AVX2); 3: single strips (AVX2).
+        for n in [23, 3] {
+            rates_match(n);
+        }
+        let nc = 3;
+        let v: Vec<Vec<f64>> = (0..9).map(|i| noise(4 * nc, 20 + i)).collect();
+        let ax = |i: usize| -> [&[[f64; 4]]; 3] {
+            std::array::from_fn(|a| v[3 * i + a].as_chunks::<4>().0)
+        };
+        let p = resultant_portable(ax(0), ax(1), ax(2));
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: AVX2 is available (checked at the top of the test).
+            let q = unsafe { avx2::resultant(ax(0), ax(1), ax(2)) };
+            assert_eq!(p, q);
+        }
+    }
+
+    /// The AVX2 and AVX-512 rates equal the portable loop bit for bit on `n` strips.
+    fn rates_match(n: usize) {
         // Strips of different chords: different coefficients per strip.
         let rows: Vec<RateRow> = (0..n)
             .map(|k| {
@@ -690,14 +731,14 @@ mod tests {
                 cl: &mut cl,
             };
             match kind {
-                // SAFETY: AVX2 is available (checked at the top of the test).
+                // SAFETY: AVX2 is available (checked by the caller).
                 #[cfg(target_arch = "x86_64")]
                 1 => unsafe { avx2::rates(&xs, &mut ds, (&rows, cols.slice(0..n)), io) },
                 #[cfg(target_arch = "x86_64")]
                 2 => {
                     // SAFETY: AVX-512F is available (checked by the caller below).
                     let m = unsafe { avx512::rates(&xs, &mut ds, cols.slice(0..n), io) };
-                    assert_eq!(m, 16);
+                    assert_eq!(m, if n >= 8 { n } else { 0 });
                     let (xr, dr) = (&xs[8 * m..], &mut ds[8 * m..]);
                     let io = RateIo {
                         vp: &inp[0][m..],
@@ -710,7 +751,7 @@ mod tests {
                         cm_unsteady: &mut cm[m..],
                         cl: &mut cl[m..],
                     };
-                    // SAFETY: AVX2 is available (checked at the top of the test).
+                    // SAFETY: AVX2 is available (checked by the caller).
                     unsafe { avx2::rates(xr, dr, (&rows[m..], cols.slice(m..n)), io) };
                 }
                 _ => rates_portable(&xs, &mut ds, &rows, io),
@@ -723,19 +764,6 @@ mod tests {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx512f") {
             assert!(run(2) == a, "AVX-512 rates differ");
-        }
-
-        let nc = 3;
-        let v: Vec<Vec<f64>> = (0..9).map(|i| noise(4 * nc, 20 + i)).collect();
-        let ax = |i: usize| -> [&[[f64; 4]]; 3] {
-            std::array::from_fn(|a| v[3 * i + a].as_chunks::<4>().0)
-        };
-        let p = resultant_portable(ax(0), ax(1), ax(2));
-        #[cfg(target_arch = "x86_64")]
-        {
-            // SAFETY: AVX2 is available (checked at the top of the test).
-            let q = unsafe { avx2::resultant(ax(0), ax(1), ax(2)) };
-            assert_eq!(p, q);
         }
     }
 

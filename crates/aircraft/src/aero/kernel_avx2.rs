@@ -61,15 +61,20 @@ fn transpose(r: [__m256d; 4]) -> [__m256d; 4] {
 /// [`super::LiftingTable::rates`] (before the stall limiter) on the strips of `io`: states `xs`
 /// and derivatives `ds`, eight per strip. Four strips at a time: their 4 × 8 states are
 /// transposed so that each state is one vector across the strips (coefficients from the
-/// columns), and the derivatives transposed back; the remaining strips one at a time, a strip's
-/// states as two vectors (coefficients from the rows).
+/// columns), and the derivatives transposed back. The blocks start at `0, 4, …` and, when 4
+/// does not divide `n` (the number of strips), at `n − 4` (overlapping the one before: a strip's
+/// results depend on its own inputs only, so the overlap recomputes the same values). With
+/// fewer than four strips, one strip at a time, a strip's states as two vectors (coefficients
+/// from the rows).
 #[target_feature(enable = "avx2")]
 pub fn rates(xs: &[f64], ds: &mut [f64], rows: (&[RateRow], RateColsRef<'_>), io: RateIo<'_>) {
     use idx::*;
     const NS: usize = N_SECTION_STATES;
     let (rows, cols) = rows;
     let n = io.cl.len();
-    let nb = n / 4;
+    let last = (n >= 4 && !n.is_multiple_of(4)).then(|| n - 4);
+    // Strips left to the one-at-a-time loop.
+    let single = if n >= 4 { n } else { 0 };
     // Every column and input sliced to `n` (one length: the block loads need no checks).
     let gain: [&[f64]; NS] = std::array::from_fn(|i| &cols.gain[i][..n]);
     let lam: [&[f64]; NS] = std::array::from_fn(|i| &cols.lam_per_v[i][..n]);
@@ -78,10 +83,9 @@ pub fn rates(xs: &[f64], ds: &mut [f64], rows: (&[RateRow], RateColsRef<'_>), io
     let (vp, alpha_c, alpha_g) = (&io.vp[..n], &io.alpha_c[..n], &io.alpha_g[..n]);
     let (alpha_m, q_in, slope) = (&io.alpha_m[..n], &io.q[..n], &io.slope[..n]);
     let (cn_out, cm_out) = (&mut io.cn_nc[..n], &mut io.cm_unsteady[..n]);
-    let blocks = xs.as_chunks::<32>().0.iter();
-    let blocks = blocks.zip(ds.as_chunks_mut::<32>().0);
-    for (b, (xb, db)) in blocks.enumerate().take(nb) {
-        let j = 4 * b;
+    for j in (0..n / 4).map(|b| 4 * b).chain(last) {
+        let xb: &[f64; 4 * NS] = xs[NS * j..NS * (j + 4)].try_into().expect("32");
+        let db: &mut [f64; 4 * NS] = (&mut ds[NS * j..NS * (j + 4)]).try_into().expect("32");
         // r[2s] and r[2s + 1]: states 0..4 and 4..8 of strip s.
         let r: [__m256d; 8] = std::array::from_fn(|k| load4(xb, 4 * k));
         let lo = transpose([r[0], r[2], r[4], r[6]]);
@@ -125,7 +129,7 @@ pub fn rates(xs: &[f64], ds: &mut [f64], rows: (&[RateRow], RateColsRef<'_>), io
     }
     let states = xs.as_chunks::<NS>().0.iter();
     let states = states.zip(ds.as_chunks_mut::<NS>().0);
-    for (j, ((xl, dl), row)) in states.zip(rows).enumerate().take(n).skip(4 * nb) {
+    for (j, ((xl, dl), row)) in states.zip(rows).enumerate().take(n).skip(single) {
         let (v, ac, ag, am, q) = (
             io.vp[j],
             io.alpha_c[j],

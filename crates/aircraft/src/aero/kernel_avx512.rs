@@ -84,18 +84,22 @@ fn transpose(r: [__m512d; 8]) -> [__m512d; 8] {
     ]
 }
 
-/// [`super::LiftingTable::rates`] (before the stall limiter) on the first `8 ⌊n/8⌋` strips of
-/// `io` (`n` its length): states `xs` and derivatives `ds`, eight per strip. Per block the
+/// [`super::LiftingTable::rates`] (before the stall limiter) on the strips of `io` (`n` its
+/// length) if `n ≥ 8`: states `xs` and derivatives `ds`, eight per strip. Per block the
 /// 8 × 8 states are transposed so that each state is one vector across the strips
-/// (coefficients from the columns), and the derivatives transposed back. Returns the number of
-/// strips done.
+/// (coefficients from the columns), and the derivatives transposed back. The blocks start at
+/// `0, 8, …` and, when 8 does not divide `n`, at `n − 8` (overlapping the one before: a strip's
+/// results depend on its own inputs only, so the overlap recomputes the same values). Returns
+/// the number of strips done (`n`, or 0 for `n < 8`).
 #[target_feature(enable = "avx512f")]
 pub fn rates(xs: &[f64], ds: &mut [f64], cols: RateColsRef<'_>, io: RateIo<'_>) -> usize {
     use idx::*;
     const NS: usize = N_SECTION_STATES;
-    let n = io.cl.len();
-    let nb = n / BLOCK;
-    let m = nb * BLOCK;
+    let m = io.cl.len();
+    if m < BLOCK {
+        return 0;
+    }
+    let last = (!m.is_multiple_of(BLOCK)).then_some(m - BLOCK);
     // The inputs sliced to the whole blocks (one length: fewer checks).
     let (gain, lam) = (&cols.gain, &cols.lam_per_v);
     let (c_alpha, c_gust) = (&cols.c_alpha[..m], &cols.c_gust[..m]);
@@ -107,10 +111,10 @@ pub fn rates(xs: &[f64], ds: &mut [f64], cols: RateColsRef<'_>, io: RateIo<'_>) 
         &mut io.cm_unsteady[..m],
         &mut io.cl[..m],
     );
-    let blocks = xs.as_chunks::<{ BLOCK * NS }>().0.iter();
-    let blocks = blocks.zip(ds.as_chunks_mut::<{ BLOCK * NS }>().0);
-    for (b, (xb, db)) in blocks.enumerate().take(nb) {
-        let j = BLOCK * b;
+    for j in (0..m / BLOCK).map(|b| BLOCK * b).chain(last) {
+        let xb: &[f64; BLOCK * NS] = xs[NS * j..NS * (j + BLOCK)].try_into().expect("64");
+        let db: &mut [f64; BLOCK * NS] =
+            (&mut ds[NS * j..NS * (j + BLOCK)]).try_into().expect("64");
         // Row s: the eight states of strip s; after the transpose, x[i]: state i of each strip.
         let x = transpose(std::array::from_fn(|s| load8(xb, NS * s)));
         let v = load8(vp, j);

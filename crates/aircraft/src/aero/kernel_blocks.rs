@@ -39,9 +39,10 @@ pub(super) struct InputSrc<'a> {
     pub(super) eps: &'a [f64],
 }
 
-/// Outputs of pass 1: `α_c, α_g, α_m, q, u_c, u_n, V_p, |V|` and the nine rotated axes.
+/// Outputs of pass 1: `α_c, α_g, α_m, q, u_c/V_p, u_n/V_p, V_p, |V|, 1/|V|` and the nine
+/// rotated axes.
 pub(super) struct InputOut<'a> {
-    pub(super) o: [&'a mut [f64]; 8],
+    pub(super) o: [&'a mut [f64]; 9],
     pub(super) axes: [&'a mut [f64]; 9],
 }
 
@@ -55,7 +56,7 @@ pub(super) fn inputs_block<const W: usize>(j: usize, src: &InputSrc<'_>, out: &m
     let (chord, twist, alpha0): ([f64; W], [f64; W], [f64; W]) =
         (ld(src.chord, j), ld(src.twist, j), ld(src.alpha0, j));
     let (d_alpha, eps): ([f64; W], [f64; W]) = (ld(src.d_alpha, j), ld(src.eps, j));
-    let mut o = [[0.0; W]; 8];
+    let mut o = [[0.0; W]; 9];
     let mut axes = [[0.0; W]; 9];
     for l in 0..W {
         let t = [th[0][l], th[1][l], th[2][l]];
@@ -78,15 +79,25 @@ pub(super) fn inputs_block<const W: usize>(j: usize, src: &InputSrc<'_>, out: &m
         let speed = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
             .sqrt()
             .max(V_MIN_M_S);
+        // The two reciprocals, reused by `q` and pass 3 (no other division by a speed).
+        let (iv, iu) = (1.0 / vp, 1.0 / speed);
         let alpha = atan2(-un, uc);
         let alpha_g = (gl[0] * n[0] + gl[1] * n[1] + gl[2] * n[2]) / uc.abs().max(V_MIN_M_S);
         let alpha_m = alpha - alpha_g;
-        let q = (om[0][l] * ep[0] + om[1][l] * ep[1] + om[2][l] * ep[2]) * chord[l] / vp;
+        let q = (om[0][l] * ep[0] + om[1][l] * ep[1] + om[2][l] * ep[2]) * chord[l] * iv;
         let alpha_c = alpha_m + 0.5 * q + twist[l] + d_alpha[l] - alpha0[l] - eps[l];
-        for (oj, v) in o
-            .iter_mut()
-            .zip([alpha_c, alpha_g, alpha_m, q, uc, un, vp, speed])
-        {
+        let outs = [
+            alpha_c,
+            alpha_g,
+            alpha_m,
+            q,
+            uc * iv,
+            un * iv,
+            vp,
+            speed,
+            iu,
+        ];
+        for (oj, v) in o.iter_mut().zip(outs) {
             oj[l] = v;
         }
         for a in 0..3 {
@@ -114,9 +125,9 @@ pub(super) struct LoadSrc<'a> {
     pub(super) d_cm: &'a [f64],
     pub(super) d_cd: &'a [f64],
     pub(super) vp: &'a [f64],
-    pub(super) uc: &'a [f64],
-    pub(super) un: &'a [f64],
-    pub(super) airspeed: &'a [f64],
+    pub(super) uc_v: &'a [f64],
+    pub(super) un_v: &'a [f64],
+    pub(super) inv_speed: &'a [f64],
     pub(super) cm0: &'a [f64],
     pub(super) cd0: &'a [f64],
     pub(super) k_ind: &'a [f64],
@@ -141,8 +152,8 @@ pub(super) fn loads_block<const W: usize>(
     let axes: [[f64; W]; 9] = std::array::from_fn(|a| l1(src.axes[a]));
     let (cls, cm_u, cn_nc) = (l1(src.cl), l1(src.cm_u), l1(src.cn_nc));
     let (d_cm, d_cd) = (l1(src.d_cm), l1(src.d_cd));
-    let (vps, ucs, uns) = (l1(src.vp), l1(src.uc), l1(src.un));
-    let airspeed = l1(src.airspeed);
+    let (vps, ucs, uns) = (l1(src.vp), l1(src.uc_v), l1(src.un_v));
+    let inv_speed = l1(src.inv_speed);
     let (cm0, cd0, k_ind) = (l1(src.cm0), l1(src.cd0), l1(src.k_ind));
     let (cm_arm, q_ratio) = (l1(src.cm_arm), l1(src.q_ratio));
     let (area, chord) = (l1(src.area), l1(src.chord));
@@ -155,14 +166,13 @@ pub(super) fn loads_block<const W: usize>(
         let vp = vps[l];
         let qp = 0.5 * rho * vp * vp * q_ratio[l];
         let qs = qp * area[l];
-        let iv = 1.0 / vp;
-        let iu = 1.0 / airspeed[l];
-        let (uc, un, cn) = (ucs[l], uns[l], cn_nc[l]);
+        let iu = inv_speed[l];
+        let (uc_v, un_v, cn) = (ucs[l], uns[l], cn_nc[l]);
         let m = qs * chord[l] * cm;
         for a in 0..3 {
             let (c, n, ep) = (axes[a][l], axes[3 + a][l], axes[6 + a][l]);
             let ua = vel[a][l] - gust[a][l];
-            let lift_dir = (uc * n - un * c) * iv;
+            let lift_dir = uc_v * n - un_v * c;
             force[a][l] = qs * (cl * lift_dir + cn * n - cd * (ua * iu));
             moment[a][l] = m * ep;
         }
