@@ -354,11 +354,29 @@ impl Simulation {
         gust: &G,
     ) -> Result<(), AircraftError> {
         #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor supports AVX-512F (checked just above), the only requirement
+            // of calling a function compiled with `target_feature(enable = "avx512f")`.
+            return unsafe { self.step_avx512(u, gust) };
+        }
+        #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor supports AVX2 (checked just above), the only requirement of
             // calling a function compiled with `target_feature(enable = "avx2")`.
             return unsafe { self.step_avx2(u, gust) };
         }
+        self.step_impl(u, gust)
+    }
+
+    /// [`Self::step`] compiled for AVX-512F (the integrator's vector updates, the same
+    /// operations: the same results).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    fn step_avx512<G: GustField + ?Sized>(
+        &mut self,
+        u: &Controls,
+        gust: &G,
+    ) -> Result<(), AircraftError> {
         self.step_impl(u, gust)
     }
 
