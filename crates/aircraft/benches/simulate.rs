@@ -8,7 +8,7 @@ use aircraft::dynamics::gust::{OneMinusCosine, PathLine};
 use aircraft::dynamics::simulation::{default_step, Method, Simulation};
 use aircraft::model::Controls;
 use aircraft::trim::trimmed_table_1;
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use std::time::Instant;
 
 fn setup() -> (Simulation, Controls, OneMinusCosine) {
@@ -58,21 +58,25 @@ fn bench(c: &mut Criterion) {
     );
     let mut g = c.benchmark_group("aircraft");
     g.sample_size(10);
-    g.bench_function("simulate_60s_full_model", |b| {
-        b.iter(|| {
-            let mut s = sim0.clone();
-            run_60s(&mut s, &u0, &gust);
-            s.x()[0]
-        })
-    });
-    let rk4 = sim0.clone().with_method(Method::Rk4);
-    g.bench_function("simulate_60s_full_model_rk4", |b| {
-        b.iter(|| {
-            let mut s = rk4.clone();
-            run_60s(&mut s, &u0, &gust);
-            s.x()[0]
-        })
-    });
+    // The clone of the model (its structural matrices) is set-up, not flight: not timed.
+    for (name, s0) in [
+        ("simulate_60s_full_model", sim0.clone()),
+        (
+            "simulate_60s_full_model_rk4",
+            sim0.clone().with_method(Method::Rk4),
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter_batched(
+                || s0.clone(),
+                |mut s| {
+                    run_60s(&mut s, &u0, &gust);
+                    s.x()[0]
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
     g.finish();
 }
 

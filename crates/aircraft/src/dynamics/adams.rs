@@ -81,10 +81,29 @@ const CHUNK: usize = 8;
 /// array of these, one of history chunks, `f` and `x` (four streams instead of thirteen separate
 /// arrays, which left the loop waiting on memory).
 #[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
 struct Coefficients {
     d: [f64; CHUNK],
     e: [f64; CHUNK],
     w: [[f64; CHUNK]; 4],
+}
+
+/// `N` of [`CHUNK`] states at the last four steps (slot by slot), on a cache-line boundary.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
+struct History([[f64; CHUNK]; 4]);
+
+impl std::ops::Index<usize> for History {
+    type Output = [f64; CHUNK];
+    fn index(&self, s: usize) -> &[f64; CHUNK] {
+        &self.0[s]
+    }
+}
+
+impl std::ops::IndexMut<usize> for History {
+    fn index_mut(&mut self, s: usize) -> &mut [f64; CHUNK] {
+        &mut self.0[s]
+    }
 }
 
 /// One chunk of the step: `Nₙ = f − d xₙ` into history slot `slot[0]` and, with a `full`
@@ -95,7 +114,7 @@ fn chunk_update(
     x: &mut [f64; CHUNK],
     f: &[f64; CHUNK],
     c: &Coefficients,
-    h: &mut [[f64; CHUNK]; 4],
+    h: &mut History,
     slot: [usize; 4],
 ) {
     let mut n0 = [0.0; CHUNK];
@@ -151,7 +170,7 @@ pub struct Ab4 {
     /// `dᵢ`, `e^{h dᵢ}` and the weights `Wⱼ` of the diagonal states, by chunks of [`CHUNK`].
     coef: Vec<Coefficients>,
     /// `N` at the last four steps by chunks of [`CHUNK`], newest in slot `head` of each.
-    hist: Vec<[[f64; CHUNK]; 4]>,
+    hist: Vec<History>,
     head: usize,
     /// Valid history entries (0 after a restart).
     filled: usize,
@@ -176,7 +195,7 @@ impl Ab4 {
             blocks: Vec::new(),
             decay: vec![0.0; n],
             coef: vec![Coefficients::default(); n.div_ceil(CHUNK)],
-            hist: vec![[[0.0; CHUNK]; 4]; n.div_ceil(CHUNK)],
+            hist: vec![History::default(); n.div_ceil(CHUNK)],
             head: 0,
             filled: 0,
             refreeze: true,
