@@ -3,9 +3,9 @@
 //!
 //! Elements (see [`Strip`]) are ordered: wing right, wing left, HTP right, HTP left, fin,
 //! fuselage segments, nacelles. The aero state vector holds, in that order, the
-//! [`N_SECTION_STATES`](super::indicial::N_SECTION_STATES) indicial states of every lifting strip
+//! [`N_SECTION_STATES`] indicial states of every lifting strip
 //! (at `strip.state_offset`, layout in [`super::indicial::idx`]) followed by the
-//! [`N_DELAY_STATES`](super::downwash::N_DELAY_STATES) Padé-cascade states of each downwash line
+//! [`N_DELAY_STATES`] Padé-cascade states of each downwash line
 //! (right, left) when the downwash lag is on. Bodies have no states.
 //!
 //! One evaluation ([`AeroModel::evaluate`]) takes the air density, the control channel inputs
@@ -18,8 +18,7 @@
 use super::bodies::{ring_wing_lift_slope, BodyData, NacelleData};
 use super::config::{AeroConfig, SurfaceKind, CONTROL_CHANNELS};
 use super::downwash::{
-    datcom_deps_dalpha, delay_equilibrium, delay_fastest_rate, delay_output, delay_rates,
-    delay_section_block, N_DELAY_STATES, N_PADE_SECTIONS,
+    datcom_deps_dalpha, delay_equilibrium, delay_output, delay_rates, N_DELAY_STATES,
 };
 use super::indicial::{SectionIndicial, TwoTerm, N_SECTION_STATES};
 use super::kernel::{AeroWork, BodyTable, LiftingRow, LiftingTable};
@@ -35,6 +34,8 @@ use super::strip::{
 use crate::error::AircraftError;
 use std::f64::consts::PI;
 use std::ops::Range;
+
+mod integration;
 
 /// Number of control channels.
 pub const N_CONTROLS: usize = CONTROL_CHANNELS.len();
@@ -496,42 +497,6 @@ impl AeroModel {
             }
         }
         format!("aero.x{i}")
-    }
-
-    /// Fastest aerodynamic time constant at airspeed `v_m_s` (s): the explicit step must resolve
-    /// it (classical RK4 is stable for `dt < 2.78 τ`).
-    pub fn fastest_time_constant_s(&self, v_m_s: f64) -> f64 {
-        let mut t = f64::INFINITY;
-        for s in &self.strips {
-            if let ElementData::Lifting(ld) = &s.data {
-                t = t.min(ld.indicial.fastest_time_constant_s(v_m_s));
-            }
-        }
-        for l in &self.downwash {
-            if l.state_offset.is_some() {
-                t = t.min(1.0 / delay_fastest_rate(l.tail_arm_m / v_m_s));
-            }
-        }
-        t
-    }
-
-    /// Diagonal of the strips' indicial-state Jacobian `∂ẋᵢ/∂xᵢ` (1/s) at the last evaluation
-    /// in `w` into `d` ([`Self::n_states`] entries; the delay-line entries are left alone, see
-    /// [`Self::delay_blocks`]), for exponential integrators.
-    pub fn decay_rates(&self, w: &AeroWork, d: &mut [f64]) {
-        self.lifting.decay_rates(w, d);
-    }
-
-    /// The 2 × 2 linear blocks of the downwash delay lines' Padé sections at the last evaluation
-    /// in `w`: `(index of ξ₁ among the aero states, block)`, ξ₂ following ξ₁.
-    pub fn delay_blocks(&self, w: &AeroWork) -> impl Iterator<Item = (usize, [[f64; 2]; 2])> + '_ {
-        let v = self.wing_root.map(|r| w.airspeed[r]);
-        self.downwash.iter().enumerate().flat_map(move |(j, line)| {
-            let block = delay_section_block(line.tail_arm_m / v[j]);
-            line.state_offset
-                .into_iter()
-                .flat_map(move |o| (0..N_PADE_SECTIONS).map(move |k| (o + 2 * k, block)))
-        })
     }
 
     /// Work arrays for [`Self::evaluate_work`] and [`Self::equilibrium_work`].

@@ -7,17 +7,17 @@
 //! `ÿᵢ + 2ζᵢωᵢẏᵢ + ωᵢ²yᵢ` (as in [`super::integrator`]), a diagonal `dⱼ xⱼ` for every other
 //! state with a fast linear lag ([`OdeSystem::decay_rates`]: the indicial lags of the strips,
 //! whose rates `λV` set the step) and the system's other fast 2 × 2 blocks
-//! ([`OdeSystem::linear_blocks`]: the Padé sections of the downwash delay lines). With `pₙ(t)` the cubic through
-//! `Nₙ₋ⱼ = N(tₙ₋ⱼ, xₙ₋ⱼ)`, `j = 0..3`, one step is the variation-of-constants formula with `N`
-//! replaced by `pₙ`:
+//! ([`OdeSystem::linear_blocks`]: the Padé sections of the downwash delay lines). With `pₙ(t)`
+//! the cubic through `Nₙ₋ⱼ = N(tₙ₋ⱼ, xₙ₋ⱼ)`, `j = 0..3`, one step is the variation-of-constants
+//! formula with `N` replaced by `pₙ`:
 //!
 //! ```text
 //! xₙ₊₁ = e^{hL} xₙ + Σⱼ Wⱼ Nₙ₋ⱼ,   Wⱼ = ∫₀ʰ e^{(h−s)L} ℓⱼ(s) ds,   ℓⱼ(s) = Π_{m≠j} (s + mh)/((m − j)h)
 //! ```
 //!
 //! For `L = 0` the weights are the classical Adams–Bashforth `h·(55, −59, 37, −9)/24` (order 4,
-//! local error `251/720 h⁵ N⁽⁴⁾`); for the lags and oscillators the formula is exact whenever `N` is
-//! a cubic in time, so the error no longer grows with `hλ` as it does for the Lawson
+//! local error `251/720 h⁵ N⁽⁴⁾`); for the lags and oscillators the formula is exact whenever `N`
+//! is a cubic in time, so the error no longer grows with `hλ` as it does for the Lawson
 //! (integrating-factor) form. The weights are computed once per (re)start by 8-point
 //! Gauss–Legendre quadrature (exact to rounding for these entire integrands at `|hλ| ≲ 3`).
 //! The explicit part only carries the coupling `N` (aerodynamic and thrust forces, the lags'
