@@ -217,11 +217,6 @@ impl Ab4 {
         self.refreeze = true;
     }
 
-    /// Whether the next step starts the method afresh (with new lag rates if `true`).
-    pub fn is_restarting(&self) -> Option<bool> {
-        (self.filled == 0).then_some(self.refreeze)
-    }
-
     /// Advance `x` from `t` to `t + dt`; `x` must be the state the last step produced, else
     /// [`Self::restart`] first. On divergence returns [`AircraftError::Diverged`] naming
     /// the time at the end of the step and the state; `x` then holds the diverged state.

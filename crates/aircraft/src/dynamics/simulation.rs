@@ -259,10 +259,11 @@ pub struct Simulation {
     /// Current time (s).
     t: f64,
     stepper: Stepper,
-    /// Controls of the last step and the speed `|v|` the multistep method's lag rates were
-    /// frozen at.
+    /// Controls of the last step.
     last_u: Option<Controls>,
-    v_ref: f64,
+    /// Speed `|v|` the multistep method's lag rates were frozen at (`None`: take them anew at
+    /// the next step).
+    frozen_speed: Option<f64>,
     dx: Vec<f64>,
 }
 
@@ -287,7 +288,7 @@ impl Simulation {
             t: 0.0,
             stepper: Stepper::Ab4(Box::new(Ab4::new(n, dt, &osc))),
             last_u: None,
-            v_ref: 0.0,
+            frozen_speed: None,
             dx: vec![0.0; n],
         })
     }
@@ -313,9 +314,7 @@ impl Simulation {
         }
         self.x.copy_from_slice(x);
         self.t = t;
-        if let Stepper::Ab4(ab) = &mut self.stepper {
-            ab.restart_with_new_rates();
-        }
+        self.frozen_speed = None;
         Ok(())
     }
 
@@ -327,6 +326,7 @@ impl Simulation {
             Method::Ab4 => Stepper::Ab4(Box::new(Ab4::new(n, dt, &osc))),
             Method::Rk4 => Stepper::Rk4(Rk4::new(n, dt).with_oscillators(&osc)),
         };
+        self.frozen_speed = None;
         self
     }
 
@@ -398,9 +398,6 @@ impl Simulation {
         gust: &G,
     ) -> Result<(), AircraftError> {
         let l = self.model.layout;
-        let v = &self.x[l.vel..l.vel + 3];
-        let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        let jump = self.last_u.is_some_and(|p| control_jump(&p, u));
         let mut sys = ModelSystem {
             model: &mut self.model,
             controls: *u,
@@ -412,13 +409,18 @@ impl Simulation {
                 rk.dt
             }
             Stepper::Ab4(ab) => {
-                if (speed - self.v_ref).abs() > SPEED_RESTART * self.v_ref {
-                    ab.restart_with_new_rates();
-                } else if jump {
-                    ab.restart();
-                }
-                if ab.is_restarting() == Some(true) {
-                    self.v_ref = speed;
+                let v = &self.x[l.vel..l.vel + 3];
+                let speed = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                match self.frozen_speed {
+                    Some(v0) if (speed - v0).abs() <= SPEED_RESTART * v0 => {
+                        if self.last_u.is_some_and(|p| control_jump(&p, u)) {
+                            ab.restart();
+                        }
+                    }
+                    _ => {
+                        ab.restart_with_new_rates();
+                        self.frozen_speed = Some(speed);
+                    }
                 }
                 ab.step(&mut sys, self.t, &mut self.x)?;
                 ab.dt
