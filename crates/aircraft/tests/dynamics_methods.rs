@@ -117,7 +117,8 @@ fn gust_response_agrees_with_rk4_at_fourth_order() {
 }
 
 /// An elevator doublet (steps at whole steps of the run): the method restarts at each jump and
-/// stays with RK4 at the same step to 1e-4 of the response range.
+/// stays with RK4 at the same step to 2e-5 of the response range in root bending and 1e-4 in
+/// pilot load factor.
 #[test]
 fn doublet_response_agrees_with_rk4() {
     let h = step();
@@ -134,7 +135,8 @@ fn doublet_response_agrees_with_rk4() {
     let rk = history(Method::Rk4, h, t_end, 8, de, &NoGust);
     let ab = history(Method::Ab4, h, t_end, 8, de, &NoGust);
     let e = relative_error(&ab, &rk);
-    assert!(e[0] < 1e-4 && e[1] < 1e-4, "errors {e:?}");
+    // Measured 4.3e-6 and 4.2e-5.
+    assert!(e[0] < 2e-5 && e[1] < 1e-4, "errors {e:?}");
 }
 
 /// `set_state` restarts the method: continuing from a state taken from another run gives
@@ -170,8 +172,8 @@ fn set_state_restarts_the_history() {
 /// Long run at the highest dynamic pressure of the checked envelope (M 0.8 at 10 000 ft,
 /// q ≈ 30 kPa, above V_D): an elevator doublet and then 30 s of free response, AB4 at the
 /// default step against RK4 at the same step. A mode the multistep method made unstable would
-/// grow by orders of magnitude over the 6 000 steps; the two stay within 1e-4 of the response
-/// range.
+/// grow by orders of magnitude over the 6 000 steps; the two stay within 1e-5 (root bending) and
+/// 1e-4 (pilot load factor) of the response range.
 #[test]
 fn long_run_at_high_dynamic_pressure_stays_with_rk4() {
     let fp = FlightPoint {
@@ -190,5 +192,57 @@ fn long_run_at_high_dynamic_pressure_stays_with_rk4() {
     let rk = history_from(m.clone(), &t, Method::Rk4, run, de, &NoGust);
     let ab = history_from(m, &t, Method::Ab4, run, de, &NoGust);
     let e = relative_error(&ab, &rk);
-    assert!(e[0] < 1e-4 && e[1] < 1e-4, "errors {e:?}");
+    // Measured 2.2e-6 and 2.2e-5.
+    assert!(e[0] < 1e-5 && e[1] < 1e-4, "errors {e:?}");
+}
+
+/// The linear part the exponential method propagates exactly is the model's own: every lag rate
+/// `dᵢ` is `∂ẋᵢ/∂xᵢ` of the right-hand side and every delay-line block is the Jacobian of its two
+/// states (each is linear in these states, so a finite difference gives them to rounding); the
+/// other states have no rate.
+#[test]
+fn decay_rates_and_blocks_are_the_model_jacobian() {
+    let (mut m, t) = trimmed_table_1().unwrap();
+    let (n, first_aero) = (m.layout.len, m.layout.aero);
+    let mut f0 = vec![0.0; n];
+    m.derivatives(0.0, &t.x, &t.controls, &NoGust, &mut f0);
+    let mut d = vec![0.0; n];
+    m.decay_rates(&mut d);
+    let mut blocks = Vec::new();
+    m.linear_blocks(&mut blocks);
+    assert_eq!(blocks.len(), 4, "two delay lines of two sections");
+    // ∂f/∂x_j by a forward difference (the lags are linear: no truncation error).
+    let mut column = |j: usize| {
+        let mut x = t.x.clone();
+        let dj = 1e-6;
+        x[j] += dj;
+        let mut f = vec![0.0; n];
+        m.derivatives(0.0, &x, &t.controls, &NoGust, &mut f);
+        f.iter()
+            .zip(&f0)
+            .map(|(a, b)| (a - b) / dj)
+            .collect::<Vec<_>>()
+    };
+    for i in 0..n {
+        if blocks.iter().any(|b| b.a == i || b.b == i) || i < first_aero {
+            assert_eq!(d[i], 0.0, "state {i}");
+            continue;
+        }
+        let c = column(i)[i];
+        assert!(
+            d[i] < 0.0 && (c - d[i]).abs() < 1e-6 * d[i].abs(),
+            "state {i}: {c} vs {}",
+            d[i]
+        );
+    }
+    for b in &blocks {
+        let (ca, cb) = (column(b.a), column(b.b));
+        let fd = [[ca[b.a], cb[b.a]], [ca[b.b], cb[b.b]]];
+        for (r, row) in fd.iter().enumerate() {
+            for (k, &v) in row.iter().enumerate() {
+                let e = b.l[(r, k)];
+                assert!((v - e).abs() < 1e-6 * e.abs().max(1.0), "{b:?}: {fd:?}");
+            }
+        }
+    }
 }
