@@ -223,16 +223,15 @@ fn decay_rates_and_blocks_are_the_model_jacobian() {
             .map(|(a, b)| (a - b) / dj)
             .collect::<Vec<_>>()
     };
-    for i in 0..n {
+    for (i, &di) in d.iter().enumerate() {
         if blocks.iter().any(|b| b.a == i || b.b == i) || i < first_aero {
-            assert_eq!(d[i], 0.0, "state {i}");
+            assert_eq!(di, 0.0, "state {i}");
             continue;
         }
         let c = column(i)[i];
         assert!(
-            d[i] < 0.0 && (c - d[i]).abs() < 1e-6 * d[i].abs(),
-            "state {i}: {c} vs {}",
-            d[i]
+            di < 0.0 && (c - di).abs() < 1e-6 * di.abs(),
+            "state {i}: {c} vs {di}"
         );
     }
     for b in &blocks {
