@@ -584,7 +584,7 @@ impl FlexibleAircraft {
     /// operations and their order are the same, so are the results, except for the fused
     /// multiply–adds of the mode-shape products (see [`ElementShapes`]), which are the same in
     /// both vector forms. State values below the smallest normal `f64` should be flushed by the
-    /// caller (the simulation does, see `dynamics::simulation::flush_subnormals`): subnormal
+    /// caller (both integrators do, see `dynamics::integrator::flush_subnormal`): subnormal
     /// operands make every operation ~100× slower.
     pub fn derivatives<G: GustField + ?Sized>(
         &mut self,

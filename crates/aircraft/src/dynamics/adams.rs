@@ -31,7 +31,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops over several equal-length vectors
 
-use super::integrator::{finish_step, LinearBlock, OdeSystem, Oscillator, Rk4};
+use super::integrator::{finish_step, flush_subnormal, LinearBlock, OdeSystem, Oscillator, Rk4};
 use crate::error::AircraftError;
 use nalgebra::{Matrix2, Vector2};
 
@@ -107,7 +107,9 @@ impl std::ops::IndexMut<usize> for History {
 }
 
 /// One chunk of the step: `Nₙ = f − d xₙ` into history slot `slot[0]` and, with a `full`
-/// history, `xₙ₊₁ = e xₙ + Σⱼ Wⱼ Nₙ₋ⱼ`.
+/// history, `xₙ₊₁ = e xₙ + Σⱼ Wⱼ Nₙ₋ⱼ` (subnormals flushed, [`flush_subnormal`]), each lane's
+/// `xₙ₊₁ · 0` added to `mark` (NaN from the first non-finite value on; a floating-point sum,
+/// which keeps the loop's vector code as clean as without it).
 #[inline(always)]
 fn chunk_update(
     full: bool,
@@ -116,6 +118,7 @@ fn chunk_update(
     c: &Coefficients,
     h: &mut History,
     slot: [usize; 4],
+    mark: &mut [f64; CHUNK],
 ) {
     let mut n0 = [0.0; CHUNK];
     for l in 0..CHUNK {
@@ -124,11 +127,113 @@ fn chunk_update(
     h[slot[0]] = n0;
     if full {
         let (n1, n2, n3) = (&h[slot[1]], &h[slot[2]], &h[slot[3]]);
+        let mut y = [0.0; CHUNK];
         for l in 0..CHUNK {
-            x[l] = c.e[l] * x[l]
+            y[l] = c.e[l] * x[l]
                 + ((c.w[0][l] * n0[l] + c.w[1][l] * n1[l])
                     + (c.w[2][l] * n2[l] + c.w[3][l] * n3[l]));
         }
+        for l in 0..CHUNK {
+            x[l] = flush_subnormal(y[l]);
+            // `y · 0` is ±0 for finite `y` and NaN otherwise: `mark` turns NaN on the first
+            // non-finite value.
+            mark[l] += y[l] * 0.0;
+        }
+    }
+}
+
+/// [`chunk_update`] over whole chunks, by the AVX2 code where the processor has it (the same
+/// results bit for bit): whether a new value may be non-finite.
+#[inline(always)]
+fn update_chunks(
+    full: bool,
+    x: &mut [[f64; CHUNK]],
+    f: &[[f64; CHUNK]],
+    coef: &[Coefficients],
+    hist: &mut [History],
+    slot: [usize; 4],
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 is available (the guard), the only requirement of the function.
+        return unsafe { avx2::update_chunks(full, x, f, coef, hist, slot) };
+    }
+    let mut mark = [0.0; CHUNK];
+    for (((x, f), c), h) in x.iter_mut().zip(f).zip(coef).zip(hist) {
+        chunk_update(full, x, f, c, h, slot, &mut mark);
+    }
+    mark.iter().any(|v| v.is_nan())
+}
+
+/// [`super::chunk_update`] with 256-bit vectors, a chunk as two halves. The same operations in
+/// the same order as the portable loops (separate multiplies and adds, no fused ones), so the
+/// same results bit for bit; written out because the compiler's own vectorisation of the
+/// 8-lane loops mixed scalar, 128- and 256-bit code.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Coefficients, History, CHUNK};
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_cmp_pd, _mm256_loadu_pd,
+        _mm256_movemask_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+        _mm256_sub_pd, _CMP_NLT_UQ, _CMP_UNORD_Q,
+    };
+
+    /// Lanes `4q .. 4q + 4` of `a`.
+    #[inline(always)]
+    fn ld(a: &[f64; CHUNK], q: usize) -> __m256d {
+        let p = a[4 * q..4 * q + 4].as_ptr();
+        // SAFETY: `p` points to four readable f64 (unaligned load); called only from this
+        // module's `#[target_feature(enable = "avx2")]` function.
+        unsafe { _mm256_loadu_pd(p) }
+    }
+
+    /// Store `v` into lanes `4q .. 4q + 4` of `a`.
+    #[inline(always)]
+    fn st(a: &mut [f64; CHUNK], q: usize, v: __m256d) {
+        let p = a[4 * q..4 * q + 4].as_mut_ptr();
+        // SAFETY: `p` points to four writable f64 (unaligned store); as [`ld`].
+        unsafe { _mm256_storeu_pd(p, v) }
+    }
+
+    /// See [`super::update_chunks`].
+    #[target_feature(enable = "avx2")]
+    pub(super) fn update_chunks(
+        full: bool,
+        x: &mut [[f64; CHUNK]],
+        f: &[[f64; CHUNK]],
+        coef: &[Coefficients],
+        hist: &mut [History],
+        slot: [usize; 4],
+    ) -> bool {
+        let (sign, tiny, zero) = (
+            _mm256_set1_pd(-0.0),
+            _mm256_set1_pd(f64::MIN_POSITIVE),
+            _mm256_setzero_pd(),
+        );
+        let (add, mul) = (_mm256_add_pd, _mm256_mul_pd);
+        let mut mark = zero;
+        for (((x, f), c), h) in x.iter_mut().zip(f).zip(coef).zip(hist.iter_mut()) {
+            for q in 0..2 {
+                let xv = ld(x, q);
+                let n0 = _mm256_sub_pd(ld(f, q), mul(ld(&c.d, q), xv));
+                st(&mut h[slot[0]], q, n0);
+                if full {
+                    let nj = |j: usize| ld(&h[slot[j]], q);
+                    let (n1, n2, n3) = (nj(1), nj(2), nj(3));
+                    let w = |j: usize| ld(&c.w[j], q);
+                    let sum = add(
+                        add(mul(w(0), n0), mul(w(1), n1)),
+                        add(mul(w(2), n2), mul(w(3), n3)),
+                    );
+                    let y = add(mul(ld(&c.e, q), xv), sum);
+                    // flush_subnormal: keep |y| ≥ the smallest normal, or NaN.
+                    let keep = _mm256_cmp_pd::<_CMP_NLT_UQ>(_mm256_andnot_pd(sign, y), tiny);
+                    st(x, q, _mm256_and_pd(keep, y));
+                    mark = add(mark, mul(y, zero));
+                }
+            }
+        }
+        _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_UNORD_Q>(mark, mark)) != 0
     }
 }
 
@@ -243,23 +348,21 @@ impl Ab4 {
         // History slots of Nₙ, Nₙ₋₁, Nₙ₋₂, Nₙ₋₃.
         let slot: [usize; 4] = std::array::from_fn(|j| (self.head + j) % 4);
         let f = &self.f[..];
-        let states = x.chunks_mut(CHUNK).zip(f.chunks(CHUNK));
-        for ((xc, fc), (cf, hc)) in states.zip(self.coef.iter().zip(self.hist.iter_mut())) {
-            if let (Ok(xc), Ok(fc)) = (
-                <&mut [f64; CHUNK]>::try_from(&mut *xc),
-                <&[f64; CHUNK]>::try_from(fc),
-            ) {
-                // A whole chunk: fixed-length arrays, the lane loop vectorises.
-                chunk_update(full, xc, fc, cf, hc, slot);
-            } else {
-                let mut xp = [0.0; CHUNK];
-                let mut fp = [0.0; CHUNK];
-                xp[..xc.len()].copy_from_slice(xc);
-                fp[..fc.len()].copy_from_slice(fc);
-                chunk_update(full, &mut xp, &fp, cf, hc, slot);
-                let m = xc.len();
-                xc.copy_from_slice(&xp[..m]);
-            }
+        // Whole chunks (vector code), then the last, partial chunk padded.
+        let ((xw, xr), (fw, fr)) = (x.as_chunks_mut::<CHUNK>(), f.as_chunks::<CHUNK>());
+        let (cw, cr) = self.coef.split_at(xw.len());
+        let (hw, hr) = self.hist.split_at_mut(xw.len());
+        let mut suspect = update_chunks(full, xw, fw, cw, hw, slot);
+        if !xr.is_empty() {
+            let mut xp = [0.0; CHUNK];
+            let mut fp = [0.0; CHUNK];
+            xp[..xr.len()].copy_from_slice(xr);
+            fp[..fr.len()].copy_from_slice(fr);
+            let mut mark = [0.0; CHUNK];
+            chunk_update(full, &mut xp, &fp, &cr[0], &mut hr[0], slot, &mut mark);
+            let m = xr.len();
+            xr.copy_from_slice(&xp[..m]);
+            suspect |= mark.iter().any(|v| v.is_nan());
         }
         let hist = &mut self.hist;
         for (p, y) in self.pairs.iter().zip(&self.pair_x) {
@@ -276,9 +379,10 @@ impl Ab4 {
                 let nj = |i: usize| hist[i / CHUNK][sj][i % CHUNK];
                 s += wj * Vector2::new(nj(p.pos), nj(p.vel));
             }
-            (x[p.pos], x[p.vel]) = (s[0], s[1]);
+            (x[p.pos], x[p.vel]) = (flush_subnormal(s[0]), flush_subnormal(s[1]));
+            suspect |= !(s[0].is_finite() && s[1].is_finite());
         }
-        finish_step(sys, t + h, x)
+        finish_step(sys, t + h, x, suspect)
     }
 
     /// Take the lag rates and blocks of `sys` at its last evaluation, with their propagators and
@@ -384,6 +488,119 @@ mod tests {
             m.step(&mut Forced, k as f64 * h, &mut x).unwrap();
         }
         x
+    }
+
+    /// The vector chunk update equals the portable one bit for bit, flushes subnormals and
+    /// reports a non-finite value in any lane.
+    #[test]
+    fn vector_chunk_update_is_the_portable_one() {
+        let n = 5;
+        let v = |k: usize| ((k as f64) * 0.731).sin();
+        let coef: Vec<Coefficients> = (0..n)
+            .map(|c| Coefficients {
+                d: std::array::from_fn(|l| -100.0 * v(c * 8 + l).abs()),
+                e: std::array::from_fn(|l| 0.5 + 0.4 * v(c * 8 + l + 1)),
+                w: std::array::from_fn(|j| std::array::from_fn(|l| 1e-3 * v(c * 64 + 8 * j + l))),
+            })
+            .collect();
+        let mut hist0: Vec<History> = (0..n)
+            .map(|c| {
+                History(std::array::from_fn(|s| {
+                    std::array::from_fn(|l| v(c * 40 + 9 * s + l))
+                }))
+            })
+            .collect();
+        let mut x0: Vec<[f64; CHUNK]> = (0..n)
+            .map(|c| std::array::from_fn(|l| v(c * 17 + l + 3)))
+            .collect();
+        let f: Vec<[f64; CHUNK]> = (0..n)
+            .map(|c| std::array::from_fn(|l| 50.0 * v(c * 23 + l)))
+            .collect();
+        // A state whose update is subnormal: e x = 1e−310, no forcing (N = f − d x = 0 now
+        // and before).
+        x0[2][5] = 1e-310 / coef[2].e[5];
+        let mut f = f;
+        f[2][5] = coef[2].d[5] * x0[2][5];
+        for s in 0..4 {
+            hist0[2].0[s][5] = 0.0;
+        }
+        let slot = [2, 3, 0, 1];
+        let run = |vector: bool, x: &mut Vec<[f64; CHUNK]>, h: &mut Vec<History>| -> bool {
+            if vector {
+                update_chunks(true, x, &f, &coef, h, slot)
+            } else {
+                let mut mark = [0.0; CHUNK];
+                for c in 0..n {
+                    chunk_update(true, &mut x[c], &f[c], &coef[c], &mut h[c], slot, &mut mark);
+                }
+                mark.iter().any(|m| m.is_nan())
+            }
+        };
+        let (mut xa, mut ha) = (x0.clone(), hist0.clone());
+        let (mut xb, mut hb) = (x0.clone(), hist0.clone());
+        assert!(!run(true, &mut xa, &mut ha) && !run(false, &mut xb, &mut hb));
+        let bits =
+            |x: &Vec<[f64; CHUNK]>| x.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&xa), bits(&xb));
+        assert_eq!(
+            ha.iter().map(|h| h.0).collect::<Vec<_>>(),
+            hb.iter().map(|h| h.0).collect::<Vec<_>>()
+        );
+        assert_eq!(xa[2][5], 0.0, "subnormal flushed");
+        for (c, l) in [(0, 0), (3, 7), (4, 2)] {
+            let mut x = x0.clone();
+            x[c][l] = f64::INFINITY;
+            assert!(run(true, &mut x, &mut hist0.clone()), "lane {c}.{l}");
+            let mut x = x0.clone();
+            x[c][l] = f64::INFINITY;
+            assert!(run(false, &mut x, &mut hist0.clone()), "lane {c}.{l}");
+        }
+    }
+
+    /// `ẋᵢ = xᵢ²` blows up at `t = 1/xᵢ(0)`: the first state to overflow is named, whether it
+    /// is in a whole chunk, the partial last chunk or an oscillator pair.
+    #[test]
+    fn divergence_names_the_state_in_every_part_of_the_update() {
+        struct Blow(usize);
+        impl OdeSystem for Blow {
+            fn dim(&self) -> usize {
+                11
+            }
+            fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+                dx.fill(0.0);
+                dx[self.0] = x[self.0] * x[self.0];
+            }
+            fn state_name(&self, i: usize) -> String {
+                format!("s{i}")
+            }
+        }
+        // States 0, 1 are an (undamped, zero-frequency) oscillator pair.
+        let osc = Oscillator {
+            pos: 0,
+            vel: 1,
+            omega_rad_s: 0.0,
+            damping_ratio: 0.0,
+        };
+        for i in [0, 5, 10] {
+            let mut m = Ab4::new(11, 0.01, &[osc]);
+            let mut x = vec![0.0; 11];
+            x[i] = 1.0;
+            let mut t = 0.0;
+            let err = loop {
+                if let Err(e) = m.step(&mut Blow(i), t, &mut x) {
+                    break e;
+                }
+                t += 0.01;
+                assert!(t < 2.0, "state {i} did not diverge");
+            };
+            match err {
+                AircraftError::Diverged { time_s, state, .. } => {
+                    assert_eq!(state, format!("s{i}"));
+                    assert!(time_s > 0.9 && time_s < 1.2, "{time_s}");
+                }
+                e => panic!("{e}"),
+            }
+        }
     }
 
     #[test]

@@ -67,11 +67,11 @@ pub trait OdeSystem {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]);
     /// Called after each step on the new state (e.g. re-normalise a quaternion).
     fn project(&self, _x: &mut [f64]) {}
-    /// Check the state after a step; return the offending state index, value and reason.
-    fn check(&self, x: &[f64]) -> Option<(usize, f64, &'static str)> {
-        x.iter()
-            .position(|v| !v.is_finite())
-            .map(|i| (i, x[i], "not finite"))
+    /// Check the physical bounds of the state after a step; return the offending state index,
+    /// value and reason. The integrators themselves report non-finite values (as "not finite")
+    /// before calling this.
+    fn check(&self, _x: &[f64]) -> Option<(usize, f64, &'static str)> {
+        None
     }
     /// Name of state `i` for error messages.
     fn state_name(&self, i: usize) -> String {
@@ -258,23 +258,69 @@ impl Rk4 {
         }
         Self::propagate(pairs, full, x);
         Self::propagate(pairs, half, &mut self.k2);
+        let mut mark = 0;
         for ((xi, &k2), &k4) in x.iter_mut().zip(&self.k2).zip(&self.k4) {
-            *xi += h / 3.0 * k2 + h / 6.0 * k4;
+            *xi = flush_subnormal(*xi + (h / 3.0 * k2 + h / 6.0 * k4));
+            mark |= non_finite_mark(*xi);
         }
-        finish_step(sys, t + h, x)
+        finish_step(sys, t + h, x, mark >> 63 != 0)
     }
 }
 
-/// Project the new state `x` at `t_end` ([`OdeSystem::project`]) and check it: divergence
-/// becomes [`AircraftError::Diverged`] naming `t_end` and the state.
+/// `v`, or `±0` if `v` is subnormal (magnitude below the smallest normal `f64`, `2.2e−308`):
+/// what both methods do to every new state value.
+///
+/// States that relax to an exactly zero input (the gust lags outside the gust, the fin's lags in
+/// symmetric flight) decay geometrically into the subnormal range and then stay there: near the
+/// smallest subnormal, `0.55 · x` rounds back to `x`. Every arithmetic operation on a subnormal
+/// operand costs a ~100-cycle microcode assist on x86 processors, which made these few states
+/// cost a fifth of the run. The change to the solution is below `2.2e−308` in absolute value per
+/// state and step.
+///
+/// Branch-free, by a mask on the bits: normal, zero and non-finite values are kept, and no
+/// arithmetic touches the subnormal. In a loop it vectorises to a compare and an `and` (a
+/// conditional store would compile to a masked store, slow on some processors).
+#[inline(always)]
+pub fn flush_subnormal(v: f64) -> f64 {
+    // Kept: `|v|` not below the smallest normal, NaN included.
+    let keep = ((v.abs() < f64::MIN_POSITIVE) as u64).wrapping_sub(1);
+    f64::from_bits(v.to_bits() & keep)
+}
+
+/// Bit 63 of the result is set if and only if `v` is infinite or NaN: such a value has all
+/// exponent bits set, and adding one unit of the exponent field (2⁵²) to the exponent bits then
+/// carries into bit 63, which no finite value reaches. OR-ed over a state (integer `and`, `add`
+/// and `or` only: it vectorises) it tells whether any value is not finite.
+#[inline(always)]
+pub fn non_finite_mark(v: f64) -> u64 {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    const EXP_ONE: u64 = 1 << 52;
+    (v.to_bits() & EXP) + EXP_ONE
+}
+
+/// Finish the step to `t_end`: a non-finite value in the new state `x` (looked for only if the
+/// method says there may be one, `suspect`), then [`OdeSystem::project`] and
+/// [`OdeSystem::check`]; divergence becomes [`AircraftError::Diverged`] naming `t_end` and the
+/// state.
 #[inline(always)]
 pub(super) fn finish_step<S: OdeSystem>(
     sys: &S,
     t_end: f64,
     x: &mut [f64],
+    suspect: bool,
 ) -> Result<(), AircraftError> {
-    sys.project(x);
-    if let Some((i, value, reason)) = sys.check(x) {
+    let bad = match suspect
+        .then(|| x.iter().position(|v| !v.is_finite()))
+        .flatten()
+    {
+        Some(i) => Some((i, x[i], "not finite")),
+        None => {
+            // A finite state stays finite (re-normalising a quaternion, say).
+            sys.project(x);
+            sys.check(x)
+        }
+    };
+    if let Some((i, value, reason)) = bad {
         return Err(AircraftError::Diverged {
             time_s: t_end,
             state: sys.state_name(i),
@@ -283,4 +329,36 @@ pub(super) fn finish_step<S: OdeSystem>(
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{flush_subnormal, non_finite_mark};
+
+    #[test]
+    fn only_subnormals_are_flushed_and_only_non_finite_values_marked() {
+        let tiny = f64::MIN_POSITIVE;
+        let x = [
+            tiny,
+            -tiny,
+            tiny / 2.0,
+            -5e-324,
+            0.0,
+            -0.0,
+            1.0,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        let y = x.map(flush_subnormal);
+        assert_eq!(&y[..2], &[tiny, -tiny]);
+        assert!(y[2..6].iter().all(|v| *v == 0.0));
+        assert_eq!(&y[6..9], &x[6..9]);
+        assert!(y[9] == f64::INFINITY && y[10] == f64::NEG_INFINITY && y[11].is_nan());
+        for v in x {
+            assert_eq!(non_finite_mark(v) >> 63 != 0, !v.is_finite(), "{v}");
+        }
+    }
 }

@@ -51,24 +51,6 @@ fn control_jump(a: &Controls, b: &Controls) -> bool {
     far(&a.surfaces_rad, &b.surfaces_rad) || far(&a.throttle, &b.throttle)
 }
 
-/// Set every state of magnitude below the smallest normal `f64` (`2.2e−308`) to zero, after
-/// each step.
-///
-/// States that relax to an exactly zero input (the gust lags outside the gust, the fin's lags in
-/// symmetric flight) decay geometrically into the subnormal range and then stay there: near the
-/// smallest subnormal, `0.55 · x` rounds back to `x`. Every arithmetic operation on a subnormal
-/// operand costs a ~100-cycle microcode assist on x86 processors, which made these few states
-/// cost a fifth of the run. The change to the solution is below `2.2e−308` in absolute value per
-/// state and step.
-#[inline(always)]
-pub fn flush_subnormals(x: &mut [f64]) {
-    for v in x.iter_mut() {
-        // Branch-free (vectorises): keeps normal numbers and non-finite values; zeros and
-        // subnormals become +0.
-        *v = if v.abs() < f64::MIN_POSITIVE { 0.0 } else { *v };
-    }
-}
-
 /// The model with fixed inputs as an [`OdeSystem`].
 pub struct ModelSystem<'a, G: GustField + ?Sized> {
     /// The model.
@@ -89,10 +71,9 @@ impl<G: GustField + ?Sized> OdeSystem for ModelSystem<'_, G> {
     fn project(&self, x: &mut [f64]) {
         let q = self.model.layout.quat;
         quaternion::normalize(&mut x[q..q + 4]);
-        flush_subnormals(x);
     }
     fn check(&self, x: &[f64]) -> Option<(usize, f64, &'static str)> {
-        self.model.check_state(x)
+        self.model.check_bounds(x)
     }
     fn state_name(&self, i: usize) -> String {
         self.model.state_name(i)
@@ -447,31 +428,5 @@ impl Simulation {
         self.model
             .derivatives(self.t, &self.x, u, gust, &mut self.dx);
         &self.dx
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::flush_subnormals;
-
-    #[test]
-    fn only_subnormals_are_flushed() {
-        let tiny = f64::MIN_POSITIVE;
-        let mut x = [
-            tiny,
-            -tiny,
-            tiny / 2.0,
-            -5e-324,
-            0.0,
-            -0.0,
-            1.0,
-            f64::INFINITY,
-            f64::NAN,
-        ];
-        flush_subnormals(&mut x);
-        assert_eq!(&x[..2], &[tiny, -tiny]);
-        assert!(x[2..6].iter().all(|v| *v == 0.0));
-        assert_eq!(x[6], 1.0);
-        assert!(x[7].is_infinite() && x[8].is_nan());
     }
 }

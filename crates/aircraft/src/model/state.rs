@@ -2,33 +2,36 @@
 //! energy, a level-flight initial state and the elastic deflection at a point.
 
 use super::FlexibleAircraft;
+use crate::dynamics::integrator::non_finite_mark;
 use crate::dynamics::quaternion;
 use crate::dynamics::rigid::dot;
 
 impl FlexibleAircraft {
-    /// Physical bounds of the state: returns the first offending index, value and reason.
+    /// Physical bounds of the state: returns the first offending index, value and reason (a
+    /// non-finite value first, then [`Self::check_bounds`]).
     pub fn check_state(&self, x: &[f64]) -> Option<(usize, f64, &'static str)> {
-        let l = &self.layout;
-        // Any infinite or NaN value has all exponent bits set: adding one unit of the exponent
-        // field (2⁵²) to the exponent bits then carries into bit 63, which no finite value
-        // reaches. Integer AND, ADD and OR only, on eight lanes: the fold vectorises.
-        const EXP: u64 = 0x7ff0_0000_0000_0000;
-        const EXP_ONE: u64 = 1 << 52;
-        let mark = |v: f64| (v.to_bits() & EXP) + EXP_ONE;
+        // Eight lanes of marks: the fold vectorises.
         let (chunks, rest) = x.as_chunks::<8>();
         let mut lanes = [0u64; 8];
         for c in chunks {
             for (a, &v) in lanes.iter_mut().zip(c) {
-                *a |= mark(v);
+                *a |= non_finite_mark(v);
             }
         }
-        let carry = rest.iter().fold(0u64, |acc, &v| acc | mark(v));
+        let carry = rest.iter().fold(0u64, |acc, &v| acc | non_finite_mark(v));
         let carry = lanes.iter().fold(carry, |acc, &a| acc | a);
         if carry >> 63 != 0 {
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
                 return Some((i, x[i], "not finite"));
             }
         }
+        self.check_bounds(x)
+    }
+
+    /// The physical bounds of a finite state (altitude within the atmosphere model, airspeed,
+    /// body rates, modal strain energy): the first offending index, value and reason.
+    pub fn check_bounds(&self, x: &[f64]) -> Option<(usize, f64, &'static str)> {
+        let l = &self.layout;
         let alt = -x[l.pos + 2];
         if !(-2000.0..=20000.0).contains(&alt) {
             return Some((
