@@ -32,8 +32,12 @@ use crate::propulsion::Propulsion;
 use crate::structure::{Component, ModalModel, PointMass};
 use nalgebra::Matrix3;
 
+mod attach;
 mod controls;
 mod state;
+
+pub use attach::nearest_node;
+use attach::{dist2, rigid_link};
 pub use controls::{Controls, MAX_ENGINES, N_SURFACES};
 
 /// Options of the assembled model.
@@ -140,6 +144,9 @@ pub struct FlexibleAircraft {
     pub strip_shapes: Vec<[f64; 6]>,
     /// The same shapes as blocked matrices for the elastic kinematics and modal projection.
     shapes: ElementShapes,
+    /// The translations of [`Self::engine_shapes`] by engine and axis, modes contiguous:
+    /// `[(engine · 3 + axis) · n_modes + mode]` (taken at construction).
+    engine_u_cols: Vec<f64>,
     /// Arm `r_k − r_cg` of every element (m), axis-major like the [`AeroWork`] arrays.
     arm: Vec<f64>,
     /// Largest `|r_k − r_cg|` (m): the aircraft is clear of a gust field that is zero within it.
@@ -149,20 +156,6 @@ pub struct FlexibleAircraft {
     /// Results of the last right-hand side.
     pub last: LastEval,
     q_gen: Vec<f64>,
-}
-
-/// `u + θ × (p − n)`: a point rigidly attached to node `n` of a mode shape `[u, θ]`.
-fn rigid_link(shape: [f64; 6], node_m: [f64; 3], p: [f64; 3]) -> [f64; 6] {
-    let th = [shape[3], shape[4], shape[5]];
-    let d = cross(th, [p[0] - node_m[0], p[1] - node_m[1], p[2] - node_m[2]]);
-    [
-        shape[0] + d[0],
-        shape[1] + d[1],
-        shape[2] + d[2],
-        shape[3],
-        shape[4],
-        shape[5],
-    ]
 }
 
 impl FlexibleAircraft {
@@ -382,6 +375,9 @@ impl FlexibleAircraft {
             masses,
             engine_points,
             mass_shapes,
+            engine_u_cols: (0..engine_shapes.len() * 3)
+                .map(|j| engine_shapes[(j / (3 * nm)) * nm + j % nm][(j / nm) % 3])
+                .collect(),
             engine_shapes,
             pilot_shapes,
             aero,
@@ -745,15 +741,16 @@ impl FlexibleAircraft {
             }
             *f_k = f;
         }
-        // Qᵢ += Σ_k uᵢ(engine k)·F_k, engines in order, the sum of each mode in a register.
+        // Qᵢ += Σ_k uᵢ(engine k)·F_k, engines in order, vectorised across the modes.
         let ne = l.n_engines;
-        for (i, q) in self.q_gen.iter_mut().enumerate().take(nm) {
-            let mut acc = *q;
-            for (k, f) in thrust_n.iter().enumerate().take(ne) {
-                let s = &self.engine_shapes[k * nm + i];
-                acc += s[0] * f[0] + s[1] * f[1] + s[2] * f[2];
+        let q = &mut self.q_gen[..nm];
+        let cols = self.engine_u_cols.chunks_exact(3 * nm.max(1));
+        for (f, u) in thrust_n.iter().zip(cols).take(ne) {
+            let (ux, rest) = u.split_at(nm);
+            let (uy, uz) = rest.split_at(nm);
+            for (((q, &x), &y), &z) in q.iter_mut().zip(ux).zip(uy).zip(uz) {
+                *q += x * f[0] + y * f[1] + z * f[2];
             }
-            *q = acc;
         }
 
         // Rigid body, modes, engines.
@@ -775,30 +772,4 @@ impl FlexibleAircraft {
             density_kg_m3: rho,
         };
     }
-}
-
-fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
-    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
-}
-
-/// Nearest node of `component` to `p`.
-pub fn nearest_node(
-    structure: &ModalModel,
-    component: Component,
-    p: [f64; 3],
-) -> Result<usize, AircraftError> {
-    structure
-        .nodes
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| n.component == component)
-        .min_by(|a, b| {
-            let d = |n: &crate::structure::Node| {
-                let r = [n.pos_m[0] - p[0], n.pos_m[1] - p[1], n.pos_m[2] - p[2]];
-                dot(r, r)
-            };
-            d(a.1).total_cmp(&d(b.1))
-        })
-        .map(|(i, _)| i)
-        .ok_or_else(|| AircraftError::Model(format!("the structure has no {component:?} nodes")))
 }
