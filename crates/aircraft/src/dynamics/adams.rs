@@ -513,13 +513,12 @@ mod tests {
         let mut x0: Vec<[f64; CHUNK]> = (0..n)
             .map(|c| std::array::from_fn(|l| v(c * 17 + l + 3)))
             .collect();
-        let f: Vec<[f64; CHUNK]> = (0..n)
+        let mut f: Vec<[f64; CHUNK]> = (0..n)
             .map(|c| std::array::from_fn(|l| 50.0 * v(c * 23 + l)))
             .collect();
         // A state whose update is subnormal: e x = 1e−310, no forcing (N = f − d x = 0 now
         // and before).
         x0[2][5] = 1e-310 / coef[2].e[5];
-        let mut f = f;
         f[2][5] = coef[2].d[5] * x0[2][5];
         for s in 0..4 {
             hist0[2].0[s][5] = 0.0;
