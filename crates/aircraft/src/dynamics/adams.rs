@@ -171,29 +171,12 @@ fn update_chunks(
 /// 8-lane loops mixed scalar, 128- and 256-bit code.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
+    use super::super::half_avx2::{half as ld, store_half as st};
     use super::{Coefficients, History, CHUNK};
     use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_cmp_pd, _mm256_loadu_pd,
-        _mm256_movemask_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
-        _mm256_sub_pd, _CMP_NLT_UQ, _CMP_UNORD_Q,
+        _mm256_add_pd, _mm256_and_pd, _mm256_andnot_pd, _mm256_cmp_pd, _mm256_movemask_pd,
+        _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_sub_pd, _CMP_NLT_UQ, _CMP_UNORD_Q,
     };
-
-    /// Lanes `4q .. 4q + 4` of `a`.
-    #[inline(always)]
-    fn ld(a: &[f64; CHUNK], q: usize) -> __m256d {
-        let p = a[4 * q..4 * q + 4].as_ptr();
-        // SAFETY: `p` points to four readable f64 (unaligned load); called only from this
-        // module's `#[target_feature(enable = "avx2")]` function.
-        unsafe { _mm256_loadu_pd(p) }
-    }
-
-    /// Store `v` into lanes `4q .. 4q + 4` of `a`.
-    #[inline(always)]
-    fn st(a: &mut [f64; CHUNK], q: usize, v: __m256d) {
-        let p = a[4 * q..4 * q + 4].as_mut_ptr();
-        // SAFETY: `p` points to four writable f64 (unaligned store); as [`ld`].
-        unsafe { _mm256_storeu_pd(p, v) }
-    }
 
     /// See [`super::update_chunks`].
     #[target_feature(enable = "avx2")]

@@ -17,6 +17,8 @@
 
 pub mod adams;
 pub mod gust;
+#[cfg(target_arch = "x86_64")]
+mod half_avx2;
 pub mod integrator;
 pub mod modal;
 pub mod quaternion;

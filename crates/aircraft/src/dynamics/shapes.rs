@@ -238,29 +238,9 @@ impl ElementShapes {
 /// The products with 256-bit AVX2/FMA intrinsics: a chunk as two halves.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
+    use super::super::half_avx2::{half, store_half as store};
     use super::{sum8, Lane, LANES};
-    use std::arch::x86_64::{
-        __m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_set1_pd, _mm256_setzero_pd,
-        _mm256_storeu_pd,
-    };
-
-    /// Lanes `4h .. 4h + 4` of `a` (`h` = 0 or 1).
-    #[inline(always)]
-    fn half(a: &[f64; LANES], h: usize) -> __m256d {
-        let p = a[4 * h..4 * h + 4].as_ptr();
-        // SAFETY: `p` points to four readable f64 (the slice above; unaligned load).
-        // Only called from this module's `#[target_feature(enable = "avx2")]` functions.
-        unsafe { _mm256_loadu_pd(p) }
-    }
-
-    /// Store `v` into lanes `4h .. 4h + 4` of `out`.
-    #[inline(always)]
-    fn store(out: &mut [f64; LANES], h: usize, v: __m256d) {
-        let p = out[4 * h..4 * h + 4].as_mut_ptr();
-        // SAFETY: `p` points to four writable f64 (the slice above; unaligned store).
-        // Only called from this module's `#[target_feature(enable = "avx2")]` functions.
-        unsafe { _mm256_storeu_pd(p, v) }
-    }
+    use std::arch::x86_64::{_mm256_fmadd_pd, _mm256_set1_pd, _mm256_setzero_pd};
 
     type Out<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [f64]);
 

@@ -2,32 +2,10 @@
 //! energy, a level-flight initial state and the elastic deflection at a point.
 
 use super::FlexibleAircraft;
-use crate::dynamics::integrator::non_finite_mark;
 use crate::dynamics::quaternion;
 use crate::dynamics::rigid::dot;
 
 impl FlexibleAircraft {
-    /// Physical bounds of the state: returns the first offending index, value and reason (a
-    /// non-finite value first, then [`Self::check_bounds`]).
-    pub fn check_state(&self, x: &[f64]) -> Option<(usize, f64, &'static str)> {
-        // Eight lanes of marks: the fold vectorises.
-        let (chunks, rest) = x.as_chunks::<8>();
-        let mut lanes = [0u64; 8];
-        for c in chunks {
-            for (a, &v) in lanes.iter_mut().zip(c) {
-                *a |= non_finite_mark(v);
-            }
-        }
-        let carry = rest.iter().fold(0u64, |acc, &v| acc | non_finite_mark(v));
-        let carry = lanes.iter().fold(carry, |acc, &a| acc | a);
-        if carry >> 63 != 0 {
-            if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-                return Some((i, x[i], "not finite"));
-            }
-        }
-        self.check_bounds(x)
-    }
-
     /// The physical bounds of a finite state (altitude within the atmosphere model, airspeed,
     /// body rates, modal strain energy): the first offending index, value and reason.
     pub fn check_bounds(&self, x: &[f64]) -> Option<(usize, f64, &'static str)> {
@@ -113,29 +91,24 @@ mod tests {
     use crate::config::AircraftConfig;
     use crate::model::{FlexibleAircraft, ModelOptions};
 
-    /// A NaN or infinity anywhere in the state (the eight-lane chunks and the remainder) is
-    /// reported at its index; the largest finite, subnormal and signed-zero values are not.
+    /// Finite values of any size in the aerodynamic states pass the bounds; an altitude outside
+    /// the atmosphere model is reported at the altitude state. (Non-finite values are the
+    /// integrators' to report, see `dynamics::integrator::finish_step`.)
     #[test]
-    fn check_state_finds_every_non_finite_value() {
+    fn bounds_pass_extreme_finite_values_and_catch_the_altitude() {
         let cfg = AircraftConfig::default_aircraft();
         let m = FlexibleAircraft::new(&cfg, 0.6, ModelOptions::default()).unwrap();
         let x0 = m.level_state(3700.0, 196.0, 0.05, 0.05, 0.6);
-        assert_eq!(m.check_state(&x0), None);
-        let n = x0.len();
-        for i in [0, 7, 8, n / 2, n - 1] {
-            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-                let mut x = x0.clone();
-                x[i] = bad;
-                let (j, v, why) = m.check_state(&x).expect("caught");
-                assert_eq!((j, why), (i, "not finite"));
-                assert!(v.is_nan() == bad.is_nan());
-            }
-        }
+        assert_eq!(m.check_bounds(&x0), None);
         let l = m.layout;
         let mut x = x0.clone();
         x[l.aero] = f64::MAX;
         x[l.aero + 1] = f64::MIN_POSITIVE / 4.0;
         x[l.aero + 2] = -0.0;
-        assert_eq!(m.check_state(&x), None);
+        assert_eq!(m.check_bounds(&x), None);
+        x[l.pos + 2] = -25_000.0;
+        let (i, _, why) = m.check_bounds(&x).expect("caught");
+        assert_eq!(i, l.pos + 2);
+        assert!(why.contains("altitude"), "{why}");
     }
 }
