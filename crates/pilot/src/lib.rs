@@ -12,6 +12,8 @@
 //! * [`forcing`] — sum-of-sines forcing functions (default TU Delft 10 + 10 set).
 //! * [`element`] — the controlled element (LTI aircraft + CSAS from a file) and stick gearing.
 //! * [`loop_analysis`] — the linear closed loop by signal names, stability, crossover/margins.
+//! * [`stepper`] — the pilot stepped one sample at a time (display delay, model, remnant,
+//!   stick travel): the loop of every closed loop with a pilot model.
 //! * [`task`] — the dual-axis compensatory / tracking task simulation.
 //! * [`run_csv`] — the `run.csv` format (writers and reader).
 //! * [`seed`] — the seed and stream registry: which random stream draws what, SplitMix64.
@@ -34,6 +36,7 @@ pub mod population;
 pub mod remnant;
 pub mod run_csv;
 pub mod seed;
+pub mod stepper;
 pub mod task;
 
 pub use element::{ControlledElement, Gearing};
@@ -44,6 +47,7 @@ pub use loop_analysis::{axis_margins, check_stability, closed_loop, Axis, LoopMa
 pub use model::{axis_ss, dual_ss};
 pub use params::{AxisParams, PilotParams, RemnantParams};
 pub use remnant::Remnant;
+pub use stepper::{Displayed, PilotStepper, StickSample};
 pub use task::{
     simulate, simulate_unchecked, simulate_unchecked_into, summarize, AxisSummary, TaskRun,
     TaskSpec,

@@ -13,12 +13,10 @@
 use crate::element::ControlledElement;
 use crate::element_step::{ElementStep, Fixed, General, Ports};
 use crate::error::{PilotError, Result};
-use crate::filter::{DiscreteAxis, DualAxisStep};
 use crate::forcing::{SinesSampler, SumOfSines};
 use crate::loop_analysis::{axis_margins, check_stability, Axis, LoopMargins};
 use crate::params::PilotParams;
-use crate::remnant::Remnant;
-use crate::seed;
+use crate::stepper::{Displayed, PilotStepper};
 use nalgebra::Vector3;
 use serde::Serialize;
 
@@ -238,8 +236,6 @@ impl DelayLine {
 }
 
 struct AxisState<'a> {
-    remnant: Remnant,
-    delay: DelayLine,
     demand: Option<&'a [f64]>,
     target: Option<SinesSampler>,
     dist: Option<SinesSampler>,
@@ -351,53 +347,39 @@ fn run_loop<E: ElementStep>(
     run.t.extend((0..steps).map(|k| k as f64 * dt));
     run.pitch.reset(steps);
     run.roll.reset(steps);
-    let mut pilots = DualAxisStep::new(
-        &DiscreteAxis::new(&params.pitch, dt),
-        &DiscreteAxis::new(&params.roll, dt),
+    let mut pilot = PilotStepper::new(
+        params,
+        dt,
+        spec.display_delay_s,
+        spec.feedforward,
+        spec.seed,
     );
-    let mk = |task: &'_ AxisTask, var: f64, stream: u64| AxisState {
-        remnant: Remnant::new(var, params.remnant.filter_tau_s, dt, spec.seed, stream),
-        delay: DelayLine::new(spec.display_delay_s, dt),
+    let mk = |task: &'_ AxisTask| AxisState {
         demand: None,
         target: task.target.as_ref().map(|s| s.sampler(0.0, dt)),
         dist: task.disturbance.as_ref().map(|s| s.sampler(0.0, dt)),
     };
-    let mut ax = [
-        mk(
-            &spec.pitch,
-            params.remnant.pitch_variance,
-            seed::remnant_stream(Axis::Pitch),
-        ),
-        mk(
-            &spec.roll,
-            params.remnant.roll_variance,
-            seed::remnant_stream(Axis::Roll),
-        ),
-    ];
+    let mut ax = [mk(&spec.pitch), mk(&spec.roll)];
     let mut recs = [&mut run.pitch, &mut run.roll];
     ax[0].demand = spec.pitch.demand_rad.as_deref();
     ax[1].demand = spec.roll.demand_rad.as_deref();
     for (k, &tk) in run.t.iter().enumerate() {
         // 1. stick from the pilot state (strictly proper) plus remnant, saturated
-        let mut stick = [0.0; 2];
-        let model_stick = pilots.output();
-        for ((i, a), rec) in ax.iter_mut().enumerate().zip(recs.iter_mut()) {
-            let m = model_stick[i];
-            let n = a.remnant.next_sample();
-            stick[i] = (m + n).clamp(-1.0, 1.0);
-            rec.model_stick.push(m);
-            rec.remnant.push(n);
-            rec.stick.push(stick[i]);
+        let sticks = pilot.stick();
+        for (s, rec) in sticks.iter().zip(recs.iter_mut()) {
+            rec.model_stick.push(s.model);
+            rec.remnant.push(s.remnant);
+            rec.stick.push(s.stick);
         }
         // 2. gearing → element output [θ, q, φ, p] at this sample
         let u_ce = [
-            element.gearing.nz_cmd_g(stick[0]),
-            element.gearing.p_cmd_rad_s(stick[1]),
+            element.gearing.nz_cmd_g(sticks[0].stick),
+            element.gearing.p_cmd_rad_s(sticks[1].stick),
         ];
         let y_ce = ce.output(u_ce);
         // 3. errors, display delay, pilot update
-        let mut u = [[0.0; 2]; 3];
-        for ((i, a), rec) in ax.iter_mut().enumerate().zip(recs.iter_mut()) {
+        let mut truth = [Displayed::default(); 2];
+        for (i, a) in ax.iter_mut().enumerate() {
             let (mut r, mut rdot) = a.demand_at(k, dt);
             if let Some(s) = a.target.as_mut() {
                 let (v, w) = s.next_value_rate();
@@ -414,22 +396,19 @@ fn run_loop<E: ElementStep>(
                     spec.max_attitude_rad.to_degrees()
                 )));
             }
-            let e = r - att - d;
-            let edot = rdot - rate - ddot;
-            let shown = a.delay.push(Vector3::new(r, e, edot));
-            for (u, shown) in u.iter_mut().zip(shown.iter()) {
-                u[i] = *shown;
-            }
-            rec.demand.push(shown[0]);
-            rec.error.push(shown[1]);
-            rec.error_rate.push(shown[2]);
-            rec.attitude.push(att);
-            rec.disturbance.push(d);
+            truth[i] = Displayed {
+                demand: r,
+                error: r - att - d,
+                error_rate: rdot - rate - ddot,
+            };
+            recs[i].attitude.push(att);
+            recs[i].disturbance.push(d);
         }
-        if spec.feedforward {
-            pilots.advance::<true>(u);
-        } else {
-            pilots.advance::<false>(u);
+        let shown = pilot.show(truth);
+        for (s, rec) in shown.iter().zip(recs.iter_mut()) {
+            rec.demand.push(s.demand);
+            rec.error.push(s.error);
+            rec.error_rate.push(s.error_rate);
         }
         ce.advance(u_ce);
     }
