@@ -32,6 +32,8 @@ enum Command {
     Experiment(cli::experiment::Args),
     /// The flight control system: step responses against the C* criterion, loop margins.
     Fcs(cli::fcs::Args),
+    /// One pilot-in-the-loop flight of the flexible aircraft along a reference trajectory.
+    Fly(cli::fly::Args),
 }
 
 /// Every option that takes a value accepts a negative number after a space (`--seed -1`), in
@@ -85,6 +87,7 @@ fn main() {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Experiment(a) => cli::experiment::run(a),
         Command::Fcs(a) => cli::fcs::run(a),
+        Command::Fly(a) => cli::fly::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

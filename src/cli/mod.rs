@@ -5,6 +5,8 @@ pub mod experiment;
 pub mod fcs;
 pub mod fcs_margins;
 pub mod fcs_step;
+pub mod flight_setup;
+pub mod fly;
 pub mod gust;
 pub mod pilot;
 pub mod run;

@@ -120,7 +120,8 @@ fn map_error(e: TrajectoryError) -> CliError {
     }
 }
 
-fn solve_task(task: &Task, seed: u64) -> CliResult<Solution> {
+/// Solve `task` with the optimiser seeded `seed` (both cores).
+pub fn solve_task(task: &Task, seed: u64) -> CliResult<Solution> {
     let opts = SolveOptions {
         seed,
         parallel: true,

@@ -215,7 +215,7 @@ impl FlySetup {
 }
 
 /// One spanwise load station of the flight's results.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StationInfo {
     /// Station name (`wing_right_y4.62`).
     pub name: String,

@@ -29,7 +29,7 @@ use rayon::prelude::*;
 use samples::{RowLayout, SampleRow, SampleStore};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
-use std::time::Instant;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// A shard `index/count` of a campaign: the samples `i ≡ index (mod count)`, `0 ≤ index < count`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -196,13 +196,26 @@ pub struct Campaign<'a> {
     pub shard: Shard,
 }
 
-/// What `identity.json` holds: the campaign and the shard of the folder.
+/// What `identity.json` holds: the campaign, the shard of the folder, and the columns of its
+/// rows (the drawn values and the load stations).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FolderIdentity {
     /// The campaign.
     pub campaign: CampaignIdentity,
     /// The folder's shard.
     pub shard: Shard,
+    /// Columns of the drawn pilot values.
+    pub params: Vec<String>,
+    /// The load stations.
+    pub stations: Vec<StationInfo>,
+}
+
+impl FolderIdentity {
+    /// The row layout of the folder's `samples.csv`.
+    pub fn layout(&self) -> RowLayout {
+        let names: Vec<String> = self.stations.iter().map(|s| s.name.clone()).collect();
+        RowLayout::new(&self.params, &names)
+    }
 }
 
 /// Counts of one invocation of [`run`].
@@ -219,11 +232,14 @@ pub struct RunCounts {
 }
 
 impl Campaign<'_> {
-    /// The row layout of this campaign.
-    pub fn layout(&self) -> Result<(RowLayout, Vec<StationInfo>), CampaignError> {
-        let stations = self.setup.stations()?;
-        let names: Vec<String> = stations.iter().map(|s| s.name.clone()).collect();
-        Ok((RowLayout::new(&self.population.columns(), &names), stations))
+    /// The identity of this campaign's folder.
+    pub fn folder_identity(&self) -> Result<FolderIdentity, CampaignError> {
+        Ok(FolderIdentity {
+            campaign: self.identity.clone(),
+            shard: self.shard,
+            params: self.population.columns(),
+            stations: self.setup.stations()?,
+        })
     }
 
     /// Fly sample `i` into its row (a flight that fails is a failed row with the reason).
@@ -268,10 +284,7 @@ pub fn run(
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<RunCounts, CampaignError> {
     std::fs::create_dir_all(dir).map_err(|e| CampaignError::io(dir, e))?;
-    let id = FolderIdentity {
-        campaign: campaign.identity.clone(),
-        shard: campaign.shard,
-    };
+    let id = campaign.folder_identity()?;
     let id_path = dir.join("identity.json");
     if id_path.exists() {
         let text = std::fs::read_to_string(&id_path).map_err(|e| CampaignError::io(&id_path, e))?;
@@ -290,8 +303,7 @@ pub fn run(
     } else {
         outputs::write_atomic(&id_path, &serde_json::to_vec_pretty(&id).expect("json"))?;
     }
-    let (layout, _) = campaign.layout()?;
-    let (store, done) = SampleStore::open(&dir.join("samples.csv"), &layout)?;
+    let (store, done) = SampleStore::open(&dir.join("samples.csv"), &id.layout())?;
     let n = campaign.identity.samples;
     let shard = campaign.shard;
     let pending: Vec<u64> = (0..n)
@@ -299,17 +311,16 @@ pub fn run(
         .collect();
     let total = shard.len(n);
     let resumed = total - pending.len() as u64;
-    let finished = std::sync::atomic::AtomicU64::new(resumed);
-    let failed = std::sync::atomic::AtomicU64::new(0);
+    let finished = AtomicU64::new(resumed);
+    let failed = AtomicU64::new(0);
     progress(resumed, total);
-    let _t0 = Instant::now();
     pending.par_iter().try_for_each(|&i| {
         let row = campaign.sample(i);
         if row.failure.is_some() {
-            failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            failed.fetch_add(1, Ordering::Relaxed);
         }
         store.append(&row)?;
-        let d = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        let d = finished.fetch_add(1, Ordering::Relaxed) + 1;
         progress(d, total);
         Ok::<(), CampaignError>(())
     })?;

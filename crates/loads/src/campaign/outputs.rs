@@ -13,7 +13,7 @@
 //! half-written result.
 
 use super::reduce::{percentiles, reduce, Reduction, Worst, PERCENTILES};
-use super::samples::{read_rows, RowLayout, SampleStore, METRICS, QUANTITIES};
+use super::samples::{read_rows, SampleStore, METRICS, QUANTITIES};
 use super::{CampaignError, CampaignIdentity, FolderIdentity, RunCounts, Shard};
 use pvs::StationInfo;
 use serde::Serialize;
@@ -51,6 +51,9 @@ pub fn difference(a: &FolderIdentity, b: &FolderIdentity) -> String {
     }
     if x.build != y.build {
         d.push(format!("build {} vs {}", x.build, y.build));
+    }
+    if a.params != b.params || a.stations != b.stations {
+        d.push("pilot or load-station columns".into());
     }
     if a.shard != b.shard {
         d.push(format!("shard {} vs {}", a.shard, b.shard));
@@ -224,12 +227,11 @@ fn percentiles_csv(
 pub fn write_outputs(
     dir: &Path,
     id: &FolderIdentity,
-    layout: &RowLayout,
-    stations: &[StationInfo],
     run: Option<RunCounts>,
     wall_time_s: Option<f64>,
 ) -> Result<(CampaignSummary, Reduction), CampaignError> {
     let path = dir.join("samples.csv");
+    let (layout, stations) = (&id.layout(), &id.stations[..]);
     let r = reduce(&path, layout, stations.len())?;
     let flown = r.samples - r.failures.len() as u64;
     let p = percentiles(&path, layout, stations.len(), flown)?;
@@ -286,13 +288,8 @@ fn read_identity(dir: &Path) -> Result<FolderIdentity, CampaignError> {
 /// Merge the shard folders `dirs` of one campaign into `out` (replaced as a whole, written
 /// only when every check passes): every folder must hold the same campaign, their shards must
 /// be the `n` distinct shards `i/n`, and each must be complete. The merged folder is what one
-/// unsharded run writes (its rows in shard order), with `layout` and `stations` the campaign's.
-pub fn merge(
-    dirs: &[PathBuf],
-    out: &Path,
-    layout: &RowLayout,
-    stations: &[StationInfo],
-) -> Result<CampaignSummary, CampaignError> {
+/// unsharded run writes (its rows in shard order).
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<CampaignSummary, CampaignError> {
     let ids: Vec<FolderIdentity> = dirs
         .iter()
         .map(|d| read_identity(d))
@@ -301,7 +298,10 @@ pub fn merge(
         .first()
         .ok_or_else(|| CampaignError::Mismatch("nothing to merge".into()))?;
     for (d, id) in dirs.iter().zip(&ids) {
-        if id.campaign != first.campaign {
+        if id.campaign != first.campaign
+            || id.params != first.params
+            || id.stations != first.stations
+        {
             let a = FolderIdentity {
                 shard: id.shard,
                 ..first.clone()
@@ -328,41 +328,45 @@ pub fn merge(
         )));
     }
     let n = first.campaign.samples;
-    let mut rows = vec![];
-    for (d, id) in dirs.iter().zip(&ids) {
-        let before = rows.len();
-        read_rows(&d.join("samples.csv"), layout, |r| {
-            rows.push(r);
-            Ok(())
-        })?;
-        let got = (rows.len() - before) as u64;
-        if got != id.shard.len(n) {
-            return Err(CampaignError::Mismatch(format!(
-                "{} holds {got} of shard {}'s {} samples: finish it first (run it again)",
-                d.display(),
-                id.shard,
-                id.shard.len(n)
-            )));
-        }
-    }
+    let layout = &first.layout();
     let staging = out.with_extension("merging");
     let _ = std::fs::remove_dir_all(&staging);
     std::fs::create_dir_all(&staging).map_err(|e| CampaignError::io(&staging, e))?;
     let id = FolderIdentity {
-        campaign: first.campaign.clone(),
         shard: Shard::ALL,
+        ..first.clone()
     };
-    write_atomic(
-        &staging.join("identity.json"),
-        &serde_json::to_vec_pretty(&id).expect("json"),
-    )?;
-    {
+    let result = (|| {
+        write_atomic(
+            &staging.join("identity.json"),
+            &serde_json::to_vec_pretty(&id).expect("json"),
+        )?;
         let (store, _) = SampleStore::open(&staging.join("samples.csv"), layout)?;
-        for r in &rows {
-            store.append(r)?;
+        for (d, sid) in dirs.iter().zip(&ids) {
+            let mut got = 0u64;
+            read_rows(&d.join("samples.csv"), layout, |r| {
+                got += 1;
+                store.append(&r)
+            })?;
+            if got != sid.shard.len(n) {
+                return Err(CampaignError::Mismatch(format!(
+                    "{} holds {got} of shard {}'s {} samples: finish it first (run it again)",
+                    d.display(),
+                    sid.shard,
+                    sid.shard.len(n)
+                )));
+            }
         }
-    }
-    let (s, _) = write_outputs(&staging, &id, layout, stations, None, None)?;
+        drop(store);
+        write_outputs(&staging, &id, None, None)
+    })();
+    let s = match result {
+        Ok((s, _)) => s,
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            return Err(e);
+        }
+    };
     if out.exists() {
         std::fs::remove_dir_all(out).map_err(|e| CampaignError::io(out, e))?;
     }
