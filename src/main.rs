@@ -34,6 +34,10 @@ enum Command {
     Fcs(cli::fcs::Args),
     /// One pilot-in-the-loop flight of the flexible aircraft along a reference trajectory.
     Fly(cli::fly::Args),
+    /// Monte Carlo campaign of pilot-in-the-loop flights: worst-case spanwise loads.
+    Campaign(cli::campaign::Args),
+    /// Merge the shard folders of one campaign into what one run gives.
+    Merge(cli::campaign::MergeArgs),
 }
 
 /// Every option that takes a value accepts a negative number after a space (`--seed -1`), in
@@ -88,6 +92,8 @@ fn main() {
         Command::Experiment(a) => cli::experiment::run(a),
         Command::Fcs(a) => cli::fcs::run(a),
         Command::Fly(a) => cli::fly::run(a),
+        Command::Campaign(a) => cli::campaign::run(a),
+        Command::Merge(a) => cli::campaign::merge(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

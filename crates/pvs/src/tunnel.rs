@@ -24,9 +24,11 @@ pub struct PathDeviation {
     pub samples: (u64, u64),
 }
 
-/// How many segments either side of the last nearest one are searched per sample (10 ms
-/// samples: ±20 s of flight at any speed the aircraft flies).
-const SEARCH_WINDOW: usize = 2000;
+/// How many segments either side of the last nearest one are searched per sample. The nearest
+/// point moves along the path with the aircraft, about one 10 ms segment per 10 ms frame, so
+/// the window follows it however far the flight lags or leads; ±64 segments (±0.64 s of the
+/// reference) leave a wide margin for speed differences between frames.
+const SEARCH_WINDOW: usize = 64;
 
 impl PathDeviation {
     /// A tracker for `reference`.

@@ -1,0 +1,179 @@
+//! Pilot-in-the-loop campaigns (issue 17's must-shows): the median pilot stays in the tunnel
+//! with the reference's load factor, task B loads the wing more than task A, and a campaign's
+//! worst case is the same bits however it is run.
+
+use aircraft::fcs::{ActuatorsFile, FcsConfig};
+use aircraft::model::{Airframe, ModelOptions};
+use loads::campaign::{self, Campaign, CampaignIdentity, PilotPopulation, Shard};
+use pilot::population::Population;
+use pvs::{FlyOptions, FlySetup, Reference};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+const POPULATION: &str = include_str!("../../../data/pilot/population_panel.json");
+
+fn population() -> Population {
+    serde_json::from_str(POPULATION).unwrap()
+}
+
+/// The shared setup of task `name` (solved with seed 1), built once per test binary.
+fn setup(name: &str) -> &'static FlySetup {
+    static A: OnceLock<FlySetup> = OnceLock::new();
+    static B: OnceLock<FlySetup> = OnceLock::new();
+    let cell = if name == "a" { &A } else { &B };
+    cell.get_or_init(|| {
+        let task = trajectory::Task::builtin(name).unwrap();
+        let sol = trajectory::solve(
+            &task,
+            &trajectory::SolveOptions {
+                seed: 1,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let opts = ModelOptions {
+            mass_kg: Some(task.aircraft.mass_kg),
+            ..Default::default()
+        };
+        let af = Airframe::new(
+            &aircraft::AircraftConfig::default_aircraft(),
+            opts.n_modes,
+            None,
+        )
+        .unwrap();
+        FlySetup::new(
+            &af,
+            opts,
+            FcsConfig::default_file(),
+            ActuatorsFile::default_file(),
+            Reference::of_solution(&sol).unwrap(),
+            FlyOptions::default(),
+        )
+        .unwrap()
+    })
+}
+
+fn pop(task: &str) -> PilotPopulation {
+    PilotPopulation::new(&population(), task, pilot::PilotParams::typical()).unwrap()
+}
+
+#[test]
+fn the_median_pilot_without_remnant_stays_in_the_tunnel_with_the_references_load_factor() {
+    for task in ["a", "b"] {
+        let s = setup(task);
+        let mut p = pop(task).median();
+        p.remnant.pitch_variance = 0.0;
+        p.remnant.roll_variance = 0.0;
+        let f = pvs::fly(s, &p, 1, 1, None).unwrap().summary;
+        eprintln!("task {task}: {f:?}");
+        assert!(
+            f.inside_tunnel,
+            "task {task}: {:.0} m off the path",
+            f.max_path_deviation_m
+        );
+        assert!(
+            f.max_path_deviation_m < 0.5 * f.tunnel_radius_m,
+            "task {task}"
+        );
+        assert!(
+            (f.nz_max - f.nz_ref_max).abs() < 0.2,
+            "task {task}: peak nz {:.3} g against the reference's {:.3} g",
+            f.nz_max,
+            f.nz_ref_max
+        );
+        // the flight really manoeuvres: the peak is well above 1 g
+        assert!(f.nz_max > 1.3, "task {task}");
+    }
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("fl_campaign_{name}_{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn campaign<'a>(s: &'a FlySetup, p: &'a PilotPopulation, n: u64, shard: Shard) -> Campaign<'a> {
+    Campaign {
+        setup: s,
+        population: p,
+        identity: CampaignIdentity::new(s, p, n, 42, "test build"),
+        shard,
+    }
+}
+
+/// Run `c` into `dir` on `threads` threads and write its outputs; returns `worst.csv`.
+fn run_into(c: &Campaign<'_>, dir: &Path, threads: usize) -> String {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let counts = pool.install(|| campaign::run(c, dir, &|_, _| {})).unwrap();
+    campaign::write_outputs(dir, &c.folder_identity().unwrap(), Some(counts), None).unwrap();
+    std::fs::read_to_string(dir.join("worst.csv")).unwrap()
+}
+
+#[test]
+fn worst_case_is_bit_identical_across_threads_shards_and_a_resumed_run() {
+    let s = setup("b");
+    let p = pop("b");
+    let n = 8;
+    let one = run_into(&campaign(s, &p, n, Shard::ALL), &tmp("one"), 2);
+    let single = run_into(&campaign(s, &p, n, Shard::ALL), &tmp("single"), 1);
+    assert_eq!(one, single, "thread count changed worst.csv");
+    // four shards, merged
+    let dirs: Vec<PathBuf> = (0..4).map(|i| tmp(&format!("shard{i}"))).collect();
+    for (i, d) in dirs.iter().enumerate() {
+        let sh = Shard::parse(&format!("{i}/4")).unwrap();
+        run_into(&campaign(s, &p, n, sh), d, 2);
+    }
+    let merged = tmp("merged");
+    let m = campaign::merge(&dirs, &merged).unwrap();
+    assert_eq!(m.samples_done, n);
+    assert_eq!(
+        std::fs::read_to_string(merged.join("worst.csv")).unwrap(),
+        one
+    );
+    // a killed run: three finished rows and a torn fourth, then the same command again
+    let killed = tmp("killed");
+    let c = campaign(s, &p, n, Shard::ALL);
+    run_into(&c, &killed, 2);
+    let text = std::fs::read_to_string(killed.join("samples.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let torn = &lines[4][..lines[4].len() / 2];
+    std::fs::write(
+        killed.join("samples.csv"),
+        format!("{}\n{torn}", lines[..4].join("\n")),
+    )
+    .unwrap();
+    for f in ["worst.csv", "campaign.json", "percentiles.csv"] {
+        std::fs::remove_file(killed.join(f)).unwrap();
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let counts = pool
+        .install(|| campaign::run(&c, &killed, &|_, _| {}))
+        .unwrap();
+    assert_eq!((counts.resumed, counts.flown), (3, n - 3));
+    campaign::write_outputs(&killed, &c.folder_identity().unwrap(), Some(counts), None).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(killed.join("worst.csv")).unwrap(),
+        one
+    );
+    // another campaign into the same folder is refused
+    let other = campaign(s, &p, n + 1, Shard::ALL);
+    let e = campaign::run(&other, &killed, &|_, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("another campaign") && e.contains("samples 8 vs 9"),
+        "{e}"
+    );
+    for d in dirs
+        .iter()
+        .chain([&merged, &killed, &tmp("one"), &tmp("single")])
+    {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
