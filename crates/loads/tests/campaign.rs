@@ -177,3 +177,130 @@ fn worst_case_is_bit_identical_across_threads_shards_and_a_resumed_run() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+/// Worst right-wing bending maxima `(station, value)` of a campaign's `worst.csv`.
+fn wing_bending_max(worst: &str) -> Vec<(String, f64)> {
+    let mut r = csv::Reader::from_reader(worst.as_bytes());
+    let h = r.headers().unwrap().clone();
+    let j = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let (js, jc, jb) = (j("station"), j("component"), j("bending_max_nm"));
+    r.records()
+        .map(|x| x.unwrap())
+        .filter(|x| &x[jc] == "wing_right")
+        .map(|x| (x[js].to_string(), x[jb].parse().unwrap()))
+        .collect()
+}
+
+#[test]
+fn task_b_loads_the_wing_more_than_task_a() {
+    let n = 6;
+    let (pa, pb) = (pop("a"), pop("b"));
+    let wa = run_into(&campaign(setup("a"), &pa, n, Shard::ALL), &tmp("task_a"), 2);
+    let wb = run_into(&campaign(setup("b"), &pb, n, Shard::ALL), &tmp("task_b"), 2);
+    let (a, b) = (wing_bending_max(&wa), wing_bending_max(&wb));
+    // Inboard of mid-span (where the bending is carried) task B's worst exceeds task A's by
+    // more than 10 %, the root by more than 15 % (the paper's finding; 20-sample campaigns
+    // give +33 % at the root, README).
+    for ((s, va), (_, vb)) in a.iter().zip(&b).take(5) {
+        eprintln!(
+            "{s}: A {:.2} MN m, B {:.2} MN m ({:+.0} %)",
+            va / 1e6,
+            vb / 1e6,
+            100.0 * (vb / va - 1.0)
+        );
+        assert!(vb > &(1.1 * va), "{s}");
+    }
+    assert!(b[0].1 > 1.15 * a[0].1);
+    let _ = std::fs::remove_dir_all(tmp("task_a"));
+    let _ = std::fs::remove_dir_all(tmp("task_b"));
+}
+
+#[test]
+fn bad_populations_are_named_and_a_diverging_sample_is_recorded_as_failed() {
+    let base = pilot::PilotParams::typical();
+    let mut p = population();
+    p.tasks
+        .get_mut("a")
+        .unwrap()
+        .get_mut("pitch")
+        .unwrap()
+        .remove("tau_s");
+    let e = PilotPopulation::new(&p, "a", base.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tasks.a.pitch") && e.contains("tau_s"), "{e}");
+    let mut p = population();
+    let s = p.tasks.get_mut("a").unwrap().get_mut("roll").unwrap();
+    let k = s.get_mut("k_e_per_deg").unwrap();
+    (k.q1, k.q3) = (0.3, 0.2);
+    let e = PilotPopulation::new(&p, "a", base.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("tasks.a.roll.k_e_per_deg") && e.contains("q1 = 0.3 > q3 = 0.2"),
+        "{e}"
+    );
+    let e = PilotPopulation::new(&population(), "c", base.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no task `c`") && e.contains("a, b"), "{e}");
+
+    // A flight that counts a bank beyond 44 deg as diverged (task B asks for 47, the FCS
+    // protects 45), and roll gains from a tenth of the median: the keen pilots "diverge", the
+    // sluggish ones lag the demand and stay below it. (The FCS's stick and envelope limits
+    // turn a wild pilot's loop into a bounded limit cycle, not a divergence, so the attitude
+    // limit is what a campaign meets.)
+    let mut p = population();
+    let k = p.tasks.get_mut("b").unwrap().get_mut("roll").unwrap();
+    let ke = k.get_mut("k_e_per_deg").unwrap();
+    (ke.min, ke.q1, ke.median, ke.q3, ke.max) = (0.012, 0.02, 0.05, 0.15, 0.2);
+    let pop = PilotPopulation::new(&p, "b", base).unwrap();
+    let dir = tmp("diverging");
+    let n = 8;
+    let mut strict = setup("b").clone();
+    strict.options.max_attitude_deg = 44.0;
+    let c = campaign(&strict, &pop, n, Shard::ALL);
+    let counts = campaign::run(&c, &dir, &|_, _| {}).unwrap();
+    let (s, _) =
+        campaign::write_outputs(&dir, &c.folder_identity().unwrap(), Some(counts), None).unwrap();
+    eprintln!("{:?}", s.failures);
+    assert!(s.complete && s.samples_done == n);
+    assert!(s.failed > 0 && s.failed < n, "{} of {n} failed", s.failed);
+    assert_eq!(counts.failed, s.failed);
+    for f in &s.failures {
+        assert!(f.reason.contains("diverged"), "{}", f.reason);
+    }
+    // the failed rows keep their seeds and parameters
+    let text = std::fs::read_to_string(dir.join("samples.csv")).unwrap();
+    let failed: Vec<&str> = text.lines().filter(|l| l.contains(",failed,")).collect();
+    assert_eq!(failed.len() as u64, s.failed);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn shards_of_different_campaigns_do_not_merge_and_nothing_is_written() {
+    let s = setup("b");
+    let p = pop("b");
+    let (d0, d1, out) = (tmp("m0"), tmp("m1"), tmp("mout"));
+    run_into(&campaign(s, &p, 2, Shard::parse("0/2").unwrap()), &d0, 2);
+    let mut other = campaign(s, &p, 2, Shard::parse("1/2").unwrap());
+    other.identity.seed = 43;
+    run_into(&other, &d1, 2);
+    let e = campaign::merge(&[d0.clone(), d1.clone()], &out)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("different campaigns") && e.contains("seed 42 vs 43"),
+        "{e}"
+    );
+    assert!(!out.exists());
+    // a shard missing
+    let e = campaign::merge(std::slice::from_ref(&d0), &out)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("0/2 .. 1/2"), "{e}");
+    assert!(!out.exists());
+    for d in [d0, d1] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

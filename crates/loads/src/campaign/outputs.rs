@@ -166,16 +166,19 @@ fn worst_csv(stations: &[StationInfo], r: &Reduction) -> Result<Vec<u8>, Campaig
     }
     let io = |e: csv::Error| CampaignError::io(Path::new("worst.csv"), std::io::Error::other(e));
     w.write_record(&h).map_err(io)?;
+    // No flown sample (every one failed): empty fields, never an infinity or a NaN.
+    let num = |v: f64| if v.is_finite() { format!("{v:?}") } else { String::new() };
     for (s, worst) in stations.iter().zip(&r.worst) {
-        let mut row = vec![format!("{:?}", s.y_m), s.component.clone(), s.name.clone()];
+        let mut row = vec![num(s.y_m), s.component.clone(), s.name.clone()];
         for (hi, lo) in worst {
-            row.push(format!("{:?}", hi.value));
-            row.push(format!("{:?}", lo.value));
+            row.push(num(hi.value));
+            row.push(num(lo.value));
         }
         for (hi, lo) in worst {
             for x in [hi, lo] {
-                row.push(x.sample.to_string());
-                row.push(format!("{:?}", x.t_s));
+                let flown = x.sample != u64::MAX;
+                row.push(if flown { x.sample.to_string() } else { String::new() });
+                row.push(num(x.t_s));
             }
         }
         w.write_record(&row).map_err(io)?;
@@ -210,7 +213,13 @@ fn percentiles_csv(
                 s.name.clone(),
                 q.to_string(),
             ];
-            row.extend(peak.iter().chain(trough).map(|v| format!("{v:?}")));
+            row.extend(peak.iter().chain(trough).map(|v| {
+                if v.is_finite() {
+                    format!("{v:?}")
+                } else {
+                    String::new()
+                }
+            }));
             w.write_record(&row).map_err(io)?;
         }
     }
