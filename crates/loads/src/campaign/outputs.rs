@@ -167,7 +167,13 @@ fn worst_csv(stations: &[StationInfo], r: &Reduction) -> Result<Vec<u8>, Campaig
     let io = |e: csv::Error| CampaignError::io(Path::new("worst.csv"), std::io::Error::other(e));
     w.write_record(&h).map_err(io)?;
     // No flown sample (every one failed): empty fields, never an infinity or a NaN.
-    let num = |v: f64| if v.is_finite() { format!("{v:?}") } else { String::new() };
+    let num = |v: f64| {
+        if v.is_finite() {
+            format!("{v:?}")
+        } else {
+            String::new()
+        }
+    };
     for (s, worst) in stations.iter().zip(&r.worst) {
         let mut row = vec![num(s.y_m), s.component.clone(), s.name.clone()];
         for (hi, lo) in worst {
@@ -177,7 +183,11 @@ fn worst_csv(stations: &[StationInfo], r: &Reduction) -> Result<Vec<u8>, Campaig
         for (hi, lo) in worst {
             for x in [hi, lo] {
                 let flown = x.sample != u64::MAX;
-                row.push(if flown { x.sample.to_string() } else { String::new() });
+                row.push(if flown {
+                    x.sample.to_string()
+                } else {
+                    String::new()
+                });
                 row.push(num(x.t_s));
             }
         }
