@@ -94,7 +94,7 @@ fn a_killed_campaign_resumes_to_the_same_worst_case() {
     child.kill().unwrap();
     child.wait().unwrap();
     let before = rows() - 1;
-    assert!(before >= 3 && before < 10, "{before} rows before the kill");
+    assert!((3..10).contains(&before), "{before} rows before the kill");
     assert!(!killed.join("worst.csv").exists());
     let o = campaign(&killed, &["--threads", "2"]).output().unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
