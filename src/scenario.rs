@@ -28,6 +28,38 @@ pub struct Scenario {
     /// Flexible-aircraft stages.
     #[serde(default)]
     pub aircraft: AircraftStage,
+    /// Monte Carlo pilot-in-the-loop campaigns.
+    #[serde(default)]
+    pub campaign: CampaignStage,
+}
+
+/// `[campaign]`: Monte Carlo pilot-in-the-loop campaigns of the run's trajectory tasks.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignStage {
+    /// Tasks to fly (each must be solved by the run's `[trajectory]` stage).
+    #[serde(default)]
+    pub tasks: Vec<String>,
+    /// Samples per task, 1 ..= 10 000 000.
+    #[serde(default = "default_campaign_samples")]
+    pub samples: u64,
+    /// Continuous turbulence (m/s rms, all three axes), none when absent.
+    #[serde(default)]
+    pub turbulence_sigma_mps: Option<f64>,
+}
+
+fn default_campaign_samples() -> u64 {
+    100
+}
+
+impl Default for CampaignStage {
+    fn default() -> Self {
+        Self {
+            tasks: vec![],
+            samples: default_campaign_samples(),
+            turbulence_sigma_mps: None,
+        }
+    }
 }
 
 /// `[trajectory]`: the tasks to solve.

@@ -135,10 +135,9 @@ pub fn execute(args: &Args, out: &Path, progress_bar: bool) -> CliResult<Campaig
     let threads = crate::cli::trajectory::thread_count(args.threads)?;
     let population = load_population(args.population.as_deref())?;
     let base = load_params(args.pilot.as_deref())?;
-    let (reference_task, _) = (args.setup.task.clone(), ());
     let task_name = match &args.population_task {
         Some(t) => t.clone(),
-        None => crate::cli::trajectory::load_task(&reference_task)?.name,
+        None => crate::cli::trajectory::load_task(&args.setup.task)?.name,
     };
     let pop_name = args
         .population
@@ -188,6 +187,40 @@ pub fn execute(args: &Args, out: &Path, progress_bar: bool) -> CliResult<Campaig
             .map_err(campaign_error)?;
     figures(out, &id)?;
     Ok(summary)
+}
+
+/// The `campaign/<task>` stage of `flightloads run`: the scenario's campaign of `task` flying
+/// the run's `reference` trajectory with the run's `population` (or the embedded one), seeded
+/// `seed`, into `dir`; returns `campaign.json`.
+pub fn stage(
+    task: &str,
+    c: &crate::scenario::CampaignStage,
+    seed: u64,
+    dir: &Path,
+    reference: &Path,
+    population: Option<&Path>,
+) -> CliResult<serde_json::Value> {
+    let args = Args {
+        setup: SetupArgs {
+            task: task.to_string(),
+            reference: Some(reference.to_path_buf()),
+            trajectory_seed: 1,
+            aircraft: None,
+            fcs: None,
+            turbulence_sigma_mps: c.turbulence_sigma_mps,
+            throttle: crate::cli::flight_setup::ThrottleArg::Reference,
+        },
+        population: population.map(Path::to_path_buf),
+        population_task: None,
+        pilot: None,
+        samples: c.samples,
+        seed,
+        shard: None,
+        threads: None,
+        out: dir.to_path_buf(),
+    };
+    let s = execute(&args, dir, false)?;
+    serde_json::to_value(&s).map_err(|e| CliError::failure(e.to_string()))
 }
 
 /// Run `flightloads merge`.

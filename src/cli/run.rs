@@ -183,6 +183,28 @@ fn stages<'a>(sc: &'a Scenario, root: &Path, out: &Path) -> CliResult<Vec<Stage<
             Box::new(|seed, dir| super::fcs_step::stage(seed, dir).map(StageSummary::Other)),
         );
     }
+    for task in &sc.campaign.tasks {
+        if !sc.trajectory.tasks.iter().any(|t| t == task) {
+            return Err(CliError::input(format!(
+                "[campaign] tasks flies the trajectories written by this run: [trajectory] \
+                 tasks must include \"{task}\""
+            )));
+        }
+        let reference = trajectory_dir(root, task).join("trajectory.csv");
+        // The panel's population when the run identifies one, else the embedded one.
+        let population = sc
+            .pilot
+            .panel
+            .then(|| root.join("pilot/panel/population.json"));
+        let (t, c) = (task.clone(), sc.campaign.clone());
+        add(
+            format!("campaign/{}", task_stage_name(task)),
+            Box::new(move |seed, dir| {
+                super::campaign::stage(&t, &c, seed, dir, &reference, population.as_deref())
+                    .map(StageSummary::Other)
+            }),
+        );
+    }
     if sc.turbulence.enabled {
         add(
             "turbulence".into(),
