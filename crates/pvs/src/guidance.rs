@@ -244,16 +244,16 @@ mod tests {
     fn corrections_steer_back_to_the_path() {
         let g = GuidanceGains::default();
         let r = straight(10.0).at(5.0);
-        // 50 m low and 80 m left of the path, flying parallel to it: pitch up, bank right.
-        let p = [r.p_m[0], r.p_m[1] - 80.0, r.p_m[2] + 50.0];
+        // 50 m low and 40 m left of the path, flying parallel to it: pitch up, bank right.
+        let p = [r.p_m[0], r.p_m[1] - 40.0, r.p_m[2] + 50.0];
         let (dt, dp) = path_corrections(&g, &r, p, [195.0, 0.0, 0.0]);
         assert!((dt - 0.04 * 50.0 / 195.0).abs() < 1e-12, "{dt}");
-        assert!((dp - (0.0225f64 * 80.0 / G0).atan()).abs() < 1e-12, "{dp}");
+        assert!((dp - (0.0225f64 * 40.0 / G0).atan()).abs() < 1e-12, "{dp}");
         // On the path with the reference's velocity: nothing to correct.
         let (dt, dp) = path_corrections(&g, &r, r.p_m, [195.0, 0.0, 0.0]);
         assert_eq!((dt, dp), (0.0, 0.0));
-        // Far off: limited.
-        let (dt, dp) = path_corrections(&g, &r, [r.p_m[0], 5e3, 5e3], [195.0, 0.0, 0.0]);
+        // Far above and right of it: limited, pitch down and bank left.
+        let (dt, dp) = path_corrections(&g, &r, [r.p_m[0], 5e3, -9e3], [195.0, 0.0, 0.0]);
         assert!((dt + 3f64.to_radians()).abs() < 1e-12);
         assert!((dp + 10f64.to_radians()).abs() < 1e-12);
     }

@@ -26,9 +26,10 @@ pub struct PathDeviation {
 
 /// How many segments either side of the last nearest one are searched per sample. The nearest
 /// point moves along the path with the aircraft, about one 10 ms segment per 10 ms frame, so
-/// the window follows it however far the flight lags or leads; ±64 segments (±0.64 s of the
-/// reference) leave a wide margin for speed differences between frames.
-const SEARCH_WINDOW: usize = 64;
+/// the window follows it however far the flight lags or leads; ±16 segments (±0.16 s of the
+/// reference) leave a wide margin for speed differences between frames (a wider window cost
+/// a tenth of the flight's time).
+const SEARCH_WINDOW: usize = 16;
 
 impl PathDeviation {
     /// A tracker for `reference`.
@@ -119,15 +120,19 @@ mod tests {
     fn lag_along_the_path_is_inside_an_offset_is_not() {
         let r = straight(10.0);
         let mut d = PathDeviation::new(&r);
-        // 300 m behind the same-time point, on the path: inside, same-time distance 300 m.
-        let (dp, ds) = d.add(5.0, [975.0 - 300.0, 0.0, -3660.0], [975.0, 0.0, -3660.0]);
-        assert!(dp < 1e-9 && (ds - 300.0).abs() < 1e-9);
+        // Flying 10 % slower than the reference, on its path: every frame inside, the
+        // same-time distance growing to 97.5 m at 5 s.
+        for k in 0..=500 {
+            let t = k as f64 * 0.01;
+            let (dp, ds) = d.add(t, [175.5 * t, 0.0, -3660.0], [195.0 * t, 0.0, -3660.0]);
+            assert!(dp < 1e-9 && (ds - 19.5 * t).abs() < 1e-9, "{t}");
+        }
         assert!(d.inside());
         // 150 m right and 150 m low: 212 m from the path, outside the 200 m tunnel.
-        let (dp, _) = d.add(6.0, [1170.0, 150.0, -3510.0], [1170.0, 0.0, -3660.0]);
+        let (dp, _) = d.add(6.0, [877.5, 150.0, -3510.0], [1170.0, 0.0, -3660.0]);
         assert!((dp - 150.0 * 2f64.sqrt()).abs() < 1e-9);
         assert!(!d.inside());
-        assert_eq!(d.samples, (2, 1));
+        assert_eq!(d.samples, (502, 1));
         assert_eq!(d.max_path_m.1, 6.0);
     }
 }
