@@ -21,6 +21,8 @@
 //! | turbulence u / v / w | the caller's seed | 0 / 1 / 2 | crate `atmos` (`axis_rngs`) |
 //! | FCS sensor noise (gyros p/q/r, accelerometer, attitudes, β vane, airspeed) | the FCS's seed (`FlightControlSystem::new`) | the flight-control file's `stream` × 16 + the sensor's axis | crate `aircraft` (`fcs::system`) |
 //! | rig: forcing phases of run `r` | the session's seed + r − 1 | as a pilot run's | crate `rig` |
+//! | campaign sample `i`: pilot-parameter draw, remnant, turbulence | `loads::campaign::SampleSeeds::of(seed, i)`: three SplitMix64 seeds of (campaign seed, i) | 0 (draw); remnant streams; turbulence u/v/w | crate `loads` (`campaign`) |
+//! | pilot-in-the-loop flight: FCS sensor noise | [`split_mix64`]`(remnant seed ⊕ pvs::fly::SENSOR_SEED_SALT)` | as the FCS's | crate `pvs` (`fly`) |
 //!
 //! The remnant, target and disturbance streams of a run all share the run's seed and differ by
 //! stream only; [`ALL_RUN_STREAMS`] lists them and a test checks they are distinct. Before this
