@@ -223,6 +223,8 @@ pub struct StationInfo {
     pub component: String,
     /// Spanwise coordinate (m, negative on the left).
     pub y_m: f64,
+    /// The wing's side-of-body station (its root).
+    pub side_of_body: bool,
 }
 
 /// The summary of one flight (`fly.json`; a campaign's per-sample row).
@@ -300,6 +302,7 @@ fn station_infos(r: &LoadsRecovery) -> Vec<StationInfo> {
             name: s.name.clone(),
             component: s.name.split("_y").next().unwrap_or("").to_string(),
             y_m: s.y_m,
+            side_of_body: s.side_of_body,
         })
         .collect()
 }

@@ -112,7 +112,7 @@ pub struct CampaignSummary {
     pub failures: Vec<Failure>,
     /// Flown samples that left the reference tunnel at some time.
     pub outside_tunnel: u64,
-    /// The right-wing root's station name.
+    /// The right-wing root's station name (its side of body).
     pub root_station: String,
     /// Worst right-wing root bending moment, largest (N m).
     pub root_bending_max_nm: WorstAt,
@@ -137,11 +137,12 @@ pub const DISTRIBUTION: &str = "each drawn parameter independently from the piec
 quantile function through (0, min) (1/4, q1) (1/2, median) (3/4, q3) (1, max) of the population \
 box (exact asymmetric quartiles, within the non-outlier range); the rest at the base pilot";
 
-/// The right-wing root: the first `wing_right` station (stations run root to tip).
+/// The right-wing root: its side-of-body station (as `aircraft::loads::LoadsRecovery::root`).
 fn root_station(stations: &[StationInfo]) -> Result<usize, CampaignError> {
     stations
         .iter()
-        .position(|s| s.component == "wing_right")
+        .position(|s| s.component == "wing_right" && s.side_of_body)
+        .or_else(|| stations.iter().position(|s| s.component == "wing_right"))
         .ok_or_else(|| CampaignError::Mismatch("no right-wing station".into()))
 }
 
