@@ -53,6 +53,10 @@ pub struct Args {
     /// Worker threads (default: every core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// A loads envelope (`envelope.csv` of `flightloads envelope`) to compare with: writes
+    /// `exceedance.csv`/`.json` and draws it in the figure.
+    #[arg(long)]
+    pub envelope: Option<PathBuf>,
     /// Output folder (also the store a re-run resumes from).
     #[arg(long, default_value = "out/campaign")]
     pub out: PathBuf,
@@ -133,6 +137,11 @@ pub fn execute(args: &Args, out: &Path, progress_bar: bool) -> CliResult<Campaig
         None => Shard::ALL,
     };
     let threads = crate::cli::trajectory::thread_count(args.threads)?;
+    if let Some(e) = &args.envelope {
+        // a bad envelope file is an error before anything flies
+        campaign::exceedance::read_envelope(e)
+            .map_err(|err| CliError::input(format!("--envelope: {err}")))?;
+    }
     let population = load_population(args.population.as_deref())?;
     let base = load_params(args.pilot.as_deref())?;
     let task_name = match &args.population_task {
@@ -185,7 +194,26 @@ pub fn execute(args: &Args, out: &Path, progress_bar: bool) -> CliResult<Campaig
     let (summary, _) =
         campaign::write_outputs(out, &id, Some(counts), Some(t0.elapsed().as_secs_f64()))
             .map_err(campaign_error)?;
-    figures(out, &id)?;
+    let envelope = match &args.envelope {
+        Some(e) if summary.samples_done > summary.failed => {
+            let x =
+                campaign::exceedance::write_exceedance(out, &id, e).map_err(|err| match err {
+                    CampaignError::Results { .. } | CampaignError::Io { .. } => {
+                        CliError::input(format!("--envelope: {err}"))
+                    }
+                    other => campaign_error(other),
+                })?;
+            eprintln!(
+                "against the envelope {}: {} of {} station quantities exceeded",
+                e.display(),
+                x.exceeded,
+                3 * x.stations_compared
+            );
+            Some(campaign::exceedance::read_envelope(e).map_err(campaign_error)?)
+        }
+        _ => None,
+    };
+    figures(out, &id, envelope.as_ref())?;
     Ok(summary)
 }
 
@@ -217,6 +245,7 @@ pub fn stage(
         seed,
         shard: None,
         threads: None,
+        envelope: None,
         out: dir.to_path_buf(),
     };
     let s = execute(&args, dir, false)?;
@@ -230,7 +259,7 @@ pub fn merge(args: &MergeArgs) -> CliResult {
         .map_err(|e| CliError::io(&args.out, e))?;
     let id: FolderIdentity =
         serde_json::from_str(&text).map_err(|e| CliError::failure(e.to_string()))?;
-    figures(&args.out, &id)?;
+    figures(&args.out, &id, None)?;
     println!(
         "merged {} shards: {} samples, {} failed",
         args.dirs.len(),
@@ -241,8 +270,12 @@ pub fn merge(args: &MergeArgs) -> CliResult {
 }
 
 /// Spanwise worst-case bending and torsion of the right wing (paper Figs. 15–16) from
-/// `worst.csv` and `percentiles.csv`.
-fn figures(dir: &Path, id: &FolderIdentity) -> CliResult {
+/// `worst.csv` and `percentiles.csv`, with the loads envelope's maxima and minima when given.
+fn figures(
+    dir: &Path,
+    id: &FolderIdentity,
+    envelope: Option<&campaign::exceedance::EnvelopeLevels>,
+) -> CliResult {
     let read = |name: &str| -> CliResult<(Vec<String>, Vec<csv::StringRecord>)> {
         let p = dir.join(name);
         let mut r = csv::Reader::from_path(&p).map_err(|e| CliError::io(&p, e))?;
@@ -296,20 +329,36 @@ fn figures(dir: &Path, id: &FolderIdentity) -> CliResult {
             .collect()
     };
     let n = id.campaign.samples;
-    let panel = |title: &str, q: &str, full: &str| {
-        Panel::new(
+    let env = |qi: usize, max: bool| -> Vec<(f64, f64)> {
+        id.stations
+            .iter()
+            .filter(|s| s.component == "wing_right")
+            .filter_map(|s| {
+                let lv = envelope?.get(&s.name)?[qi];
+                Some((s.y_m, if max { lv.0 } else { lv.1 } / 1e6))
+            })
+            .collect()
+    };
+    let panel = |title: &str, q: &str, full: &str, qi: usize| {
+        let mut p = Panel::new(
             format!("{title}, task {} ({n} samples)", id.campaign.task),
             "spanwise station y (m)",
             "MN m",
         )
         .with(Series::line("worst maximum", series(q, "max"), 0))
         .with(Series::line("worst minimum", series(q, "min"), 2))
-        .with(Series::line("median of the peaks", p50(full), 1).styled(Style::Dashed))
+        .with(Series::line("median of the peaks", p50(full), 1).styled(Style::Dashed));
+        if envelope.is_some() {
+            p = p
+                .with(Series::line("loads envelope", env(qi, true), 3).styled(Style::Dashed))
+                .with(Series::line("", env(qi, false), 3).styled(Style::Dashed));
+        }
+        p
     };
     Figure::grid(
         vec![
-            panel("Right-wing bending moment", "bending", "bending_ea_nm"),
-            panel("Right-wing torsion", "torsion", "torsion_ea_nm"),
+            panel("Right-wing bending moment", "bending", "bending_ea_nm", 1),
+            panel("Right-wing torsion", "torsion", "torsion_ea_nm", 2),
         ],
         2,
         1,

@@ -304,3 +304,87 @@ fn shards_of_different_campaigns_do_not_merge_and_nothing_is_written() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+#[test]
+fn exceedances_of_an_envelope_are_counted_per_station() {
+    let s = setup("b");
+    let p = pop("b");
+    let dir = tmp("exceed");
+    let c = campaign(s, &p, 6, Shard::ALL);
+    let worst = run_into(&c, &dir, 2);
+    let id = c.folder_identity().unwrap();
+    // An envelope 1 % beyond the campaign's own worst case at every station: nothing exceeds.
+    // Then the right-wing root bending maximum lowered to the campaign's median peak: half the
+    // samples (3 of 6 at the type-7 median of an even count: 3) exceed it.
+    let mut r = csv::Reader::from_reader(worst.as_bytes());
+    let h = r.headers().unwrap().clone();
+    let j = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let mut text = String::from("station_y_m,station,component");
+    for q in ["shear_n", "bending_nm", "torsion_nm"] {
+        text += &format!(",{q}_max,{q}_max_case,{q}_min,{q}_min_case");
+    }
+    text.push('\n');
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    let widen = |v: f64, up: bool| if (v >= 0.0) == up { v * 1.01 } else { v * 0.99 };
+    for x in &rows {
+        text += &format!(
+            "{},{},{}",
+            &x[j("station_y_m")],
+            &x[j("station")],
+            &x[j("component")]
+        );
+        for q in ["shear", "bending", "torsion"] {
+            let u = if q == "shear" { "n" } else { "nm" };
+            let hi: f64 = x[j(&format!("{q}_max_{u}"))].parse().unwrap();
+            let lo: f64 = x[j(&format!("{q}_min_{u}"))].parse().unwrap();
+            text += &format!(",{},c,{},c", widen(hi, true), widen(lo, false));
+        }
+        text.push('\n');
+    }
+    let env = dir.join("envelope.csv");
+    std::fs::write(&env, &text).unwrap();
+    let e = campaign::exceedance::write_exceedance(&dir, &id, &env).unwrap();
+    assert!(e.inside && e.exceeded == 0 && e.flown == 6, "{e:?}");
+    assert_eq!(e.stations_compared, id.stations.len());
+    assert!((e.p_upper_95_if_none - 0.5).abs() < 1e-12);
+    // root bending maximum at the median of the samples' peaks
+    let root = id
+        .stations
+        .iter()
+        .position(|s| s.side_of_body && s.component == "wing_right")
+        .unwrap();
+    let col = 5 + id.params.len() + loads::campaign::samples::METRICS.len() + (root * 3 + 1) * 4;
+    let samples = std::fs::read_to_string(dir.join("samples.csv")).unwrap();
+    let mut peaks: Vec<f64> = samples
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    peaks.sort_by(f64::total_cmp);
+    let level = 0.5 * (peaks[2] + peaks[3]);
+    let name = &id.stations[root].name;
+    let text: String = text
+        .lines()
+        .map(|l| {
+            if l.split(',').nth(1) == Some(name.as_str()) {
+                let mut f: Vec<String> = l.split(',').map(String::from).collect();
+                f[7] = level.to_string();
+                f.join(",")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&env, text).unwrap();
+    let e = campaign::exceedance::write_exceedance(&dir, &id, &env).unwrap();
+    assert_eq!(e.exceeded, 1, "{e:?}");
+    let x = e.stations.iter().find(|x| x.samples_above > 0).unwrap();
+    assert_eq!(
+        (x.station.as_str(), x.quantity, x.samples_above),
+        (name.as_str(), "bending_ea_nm", 3)
+    );
+    assert!((x.p_above - 0.5).abs() < 1e-12);
+    assert!(dir.join("exceedance.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -11,9 +11,12 @@
 //!   the same campaign into the same folder skips the finished ones (the folder's
 //!   `identity.json` must be this campaign's), a killed run loses the samples in flight only.
 //! * **Shardable**: [`Shard`] `i/n` runs the indices `≡ i (mod n)`; [`merge`] joins the
-//!   folders of all `n` shards into what one run gives.
+//!   folders of all `n` shards into what one run gives;
+//! * against the loads envelope: exceedance counts and probabilities per station
+//!   ([`exceedance`]).
 
 pub mod error;
+pub mod exceedance;
 pub mod outputs;
 pub mod population;
 pub mod reduce;
