@@ -1,3 +1,5 @@
 //! Loads analysis (DESIGN.md §2, floor 4): what the pilot-flown manoeuvres and the
 //! certification-style book cases do to the airframe — Monte Carlo pilot-in-the-loop campaigns
 //! and the loads envelope.
+
+pub mod envelope;
