@@ -1,6 +1,7 @@
 //! One module per command. Each exposes `Args` (clap) and `run(&Args) -> CliResult`.
 
 pub mod aircraft;
+pub mod envelope;
 pub mod experiment;
 pub mod fcs;
 pub mod fcs_margins;

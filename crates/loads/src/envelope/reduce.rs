@@ -52,6 +52,8 @@ pub struct StationInfo {
     pub y_m: f64,
     /// Component (`wing_right`, …).
     pub component: String,
+    /// The wing's side-of-body station (its root).
+    pub side_of_body: bool,
 }
 
 /// The envelope of `cases` (those of `family`, or all with `None`) at `stations`; `None` if

@@ -92,6 +92,7 @@ pub fn station_info(model: &FlexibleAircraft) -> Result<Vec<StationInfo>, Envelo
             name: s.name.clone(),
             y_m: s.y_m,
             component: s.name.split("_y").next().unwrap_or("").to_string(),
+            side_of_body: s.side_of_body,
         })
         .collect())
 }
