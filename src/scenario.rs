@@ -77,6 +77,10 @@ pub struct AircraftStage {
     /// criterion (`flightloads fcs step`).
     #[serde(default)]
     pub fcs_step: bool,
+    /// The loads envelope on the reduced 3-point grid (`flightloads envelope --reduced
+    /// --gradients 4`): every case family, 300 s turbulence records.
+    #[serde(default)]
+    pub envelope: bool,
 }
 
 impl Scenario {

@@ -183,6 +183,12 @@ fn stages<'a>(sc: &'a Scenario, root: &Path, out: &Path) -> CliResult<Vec<Stage<
             Box::new(|seed, dir| super::fcs_step::stage(seed, dir).map(StageSummary::Other)),
         );
     }
+    if sc.aircraft.envelope {
+        add(
+            "aircraft/envelope".into(),
+            Box::new(|seed, dir| super::envelope::stage(seed, dir).map(StageSummary::Other)),
+        );
+    }
     if sc.turbulence.enabled {
         add(
             "turbulence".into(),

@@ -205,55 +205,14 @@ pub fn run_case(
                 DesignSpeed::Vc,
             )?;
             let sigma_run = o.turbulence_fraction * u_sigma;
-            let spec = atmos::TurbulenceSpec::cs25(sigma_run)?;
-            let method = atmos::Method::Fft(Default::default());
-            let tas = pp.trim.tas_m_s;
-            let req = atmos::FieldRequest::for_time(
-                tas,
-                o.turbulence_s + 5.0,
+            let (gust, sigma_gust) = turbulence_field(
+                pp,
+                axes,
+                sigma_run,
+                o.turbulence_s,
                 o.turbulence_rate_hz,
                 seed,
-                method,
-                atmos::DEFAULT_MEMORY_BUDGET_BYTES,
             )?;
-            let full_field = atmos::generate(&spec, method, &req)?;
-            let keep = match axes {
-                TurbulenceAxes::Vertical => [false, false, true],
-                TurbulenceAxes::Lateral => [false, true, false],
-                TurbulenceAxes::All => [true, true, true],
-            };
-            let ax = [atmos::Axis::U, atmos::Axis::V, atmos::Axis::W];
-            let samples: [Vec<f64>; 3] = std::array::from_fn(|i| {
-                let s = full_field.samples(ax[i]);
-                if keep[i] {
-                    s.to_vec()
-                } else {
-                    vec![0.0; s.len()]
-                }
-            });
-            let ref_axis = if axes == TurbulenceAxes::Lateral {
-                1
-            } else {
-                2
-            };
-            let n_flown = ((o.turbulence_s * tas / full_field.dx_m()).ceil() as usize)
-                .min(samples[ref_axis].len());
-            let r = &samples[ref_axis][..n_flown];
-            let mean = r.iter().sum::<f64>() / n_flown as f64;
-            let sigma_gust =
-                (r.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n_flown as f64).sqrt();
-            let field = atmos::FrozenField::from_samples(
-                full_field.start_m(),
-                full_field.dx_m(),
-                samples,
-                full_field.is_periodic(),
-            )?;
-            let l = pp.model.layout();
-            let x0 = &pp.trim.x;
-            let gust = FrozenPathGust {
-                field,
-                path: PathLine::new([x0[l.pos], x0[l.pos + 1], x0[l.pos + 2]], 0.0),
-            };
             let laws = [Switchable::Autothrottle, Switchable::HeightHold];
             let dur = o.turbulence_s;
             let t = fly(
@@ -324,6 +283,71 @@ pub fn run_case(
         turbulence: turb,
         wall_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// The CS 25.341(b) von Kármán field (L = 762 m, rms `sigma_run` m/s on every axis it has)
+/// laid along the flight path of `pp` from its trimmed position, `duration_s` (+5 s) of flight
+/// at the trim speed sampled at `rate_hz`, with the axes `axes` kept (the others zero); and
+/// the realised rms over the length flown of the component the Ā refer to (w; v for the
+/// lateral runs).
+pub fn turbulence_field(
+    pp: &PreparedPoint,
+    axes: TurbulenceAxes,
+    sigma_run: f64,
+    duration_s: f64,
+    rate_hz: f64,
+    seed: u64,
+) -> Result<(FrozenPathGust, f64), EnvelopeError> {
+    let spec = atmos::TurbulenceSpec::cs25(sigma_run)?;
+    let method = atmos::Method::Fft(Default::default());
+    let tas = pp.trim.tas_m_s;
+    let req = atmos::FieldRequest::for_time(
+        tas,
+        duration_s + 5.0,
+        rate_hz,
+        seed,
+        method,
+        atmos::DEFAULT_MEMORY_BUDGET_BYTES,
+    )?;
+    let full_field = atmos::generate(&spec, method, &req)?;
+    let keep = match axes {
+        TurbulenceAxes::Vertical => [false, false, true],
+        TurbulenceAxes::Lateral => [false, true, false],
+        TurbulenceAxes::All => [true, true, true],
+    };
+    let ax = [atmos::Axis::U, atmos::Axis::V, atmos::Axis::W];
+    let samples: [Vec<f64>; 3] = std::array::from_fn(|i| {
+        let s = full_field.samples(ax[i]);
+        if keep[i] {
+            s.to_vec()
+        } else {
+            vec![0.0; s.len()]
+        }
+    });
+    let ref_axis = if axes == TurbulenceAxes::Lateral {
+        1
+    } else {
+        2
+    };
+    let n_flown = ((duration_s * tas / full_field.dx_m()).ceil() as usize)
+        .min(samples[ref_axis].len())
+        .max(1);
+    let r = &samples[ref_axis][..n_flown];
+    let mean = r.iter().sum::<f64>() / n_flown as f64;
+    let sigma_gust = (r.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n_flown as f64).sqrt();
+    let field = atmos::FrozenField::from_samples(
+        full_field.start_m(),
+        full_field.dx_m(),
+        samples,
+        full_field.is_periodic(),
+    )?;
+    let l = pp.model.layout();
+    let x0 = &pp.trim.x;
+    let gust = FrozenPathGust {
+        field,
+        path: PathLine::new([x0[l.pos], x0[l.pos + 1], x0[l.pos + 2]], 0.0),
+    };
+    Ok((gust, sigma_gust))
 }
 
 /// Reduce a turbulence record: `Ā = σ_load/σ_gust`, `N₀` = up-crossings of `P_1g` per second,

@@ -27,6 +27,7 @@ pub mod recorder;
 pub mod reduce;
 pub mod result;
 pub mod run;
+pub mod spectral;
 
 pub use cases::{CaseKind, Family, TurbulenceAxes};
 pub use error::EnvelopeError;
