@@ -29,6 +29,22 @@
 //! Mode displacement: `L(station) = Σᵢ ηᵢ Lᵢ(station)`, with `Lᵢ` the internal loads of mode `i`
 //! from the element stiffness (`structure::ModalModel::modal_section_loads`), resolved on the
 //! same axes as the force summation.
+//!
+//! Mode acceleration (the static correction of the truncated modal sum): with the modal
+//! equations `η̈ᵢ + 2ζᵢωᵢη̇ᵢ + ωᵢ²ηᵢ = Qᵢ/Mᵢ` solved for `ηᵢ`, the elastic deflection is the
+//! static response to the applied and rigid-body inertial loads less the modes' own inertia
+//! and damping, so
+//!
+//! ```text
+//! L_ma(station) = L_static(aero, thrust, gravity, rigid-body inertia)
+//!                 − Σᵢ (η̈ᵢ + 2ζᵢωᵢη̇ᵢ)/ωᵢ² · Lᵢ(station)
+//! ```
+//!
+//! where `L_static` of a load set in equilibrium is, at a cut of the wing or tail (statically
+//! determinate outboard of it), the sum of the loads outboard: the force summation with the
+//! masses' elastic accelerations left out ([`LoadsRecovery::mode_acceleration`]). Every
+//! mode not retained enters through `L_static` at its static response (Bisplinghoff, Ashley &
+//! Halfman, *Aeroelasticity*, §9-4).
 
 use super::inertial::{mass_loads, InertialLoads, Motion};
 use super::summation::{Cut, ForceSummation, LoadPoint, SectionLoads};
@@ -541,6 +557,54 @@ impl LoadsRecovery {
                 s.torsion_stream_nm += eta * li.torsion_stream_nm;
             }
             *o = s;
+        }
+    }
+
+    /// Mode-acceleration (static-correction) loads at every station into `out` (module docs):
+    /// the force summation of the applied loads, gravity and the rigid-body inertia (elastic
+    /// accelerations of the masses left out) less `Σᵢ (η̈ᵢ + 2ζᵢωᵢη̇ᵢ)/ωᵢ² Lᵢ`. Same
+    /// preconditions as [`Self::force_summation`] (`dx` the derivative just evaluated at `x`).
+    pub fn mode_acceleration(
+        &mut self,
+        model: &FlexibleAircraft,
+        x: &[f64],
+        dx: &[f64],
+        out: &mut [SectionLoads],
+    ) {
+        let l = model.layout();
+        let nm = l.n_modes;
+        let ns = model.strip_points().len();
+        for (f, t) in self.thrust.iter_mut().zip(Self::thrust(model, x)) {
+            *f = t;
+        }
+        let thrust = &self.thrust;
+        self.applied.evaluate_by(
+            |k| {
+                if k < ns {
+                    let sl = model.strip_load(k);
+                    (sl.force_n, sl.moment_nm)
+                } else {
+                    (thrust[k - ns], [0.0; 3])
+                }
+            },
+            out,
+        );
+        let zeros = vec![0.0; nm];
+        let mut rigid = Self::motion(model, x, dx);
+        rigid.eta_dd = &zeros;
+        self.inertial.add_to(&rigid, out);
+        let md = model.modal();
+        for (c, o) in out.iter_mut().enumerate().take(self.stations.len()) {
+            for i in 0..nm {
+                let (w, z) = (md.omega_rad_s[i], md.damping_ratio[i]);
+                let k = (dx[l.eta_dot + i] + 2.0 * z * w * x[l.eta_dot + i]) / (w * w);
+                let li = &self.modal[c * nm + i];
+                o.shear_n -= k * li.shear_n;
+                o.bending_nm -= k * li.bending_nm;
+                o.torsion_nm -= k * li.torsion_nm;
+                o.bending_stream_nm -= k * li.bending_stream_nm;
+                o.torsion_stream_nm -= k * li.torsion_stream_nm;
+            }
         }
     }
 
