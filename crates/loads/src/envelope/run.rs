@@ -23,8 +23,12 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
+
+/// A flown case: point index, case index and its result or error.
+type Flown = (usize, usize, Result<CaseResult, String>);
 
 /// The inputs of a run.
 pub struct EnvelopeInputs<'a> {
@@ -193,19 +197,33 @@ pub fn run_envelope(
     let t1 = Instant::now();
     let pb = progress(todo.len() as u64, show_progress);
     pb.set_prefix("cases");
-    let flown: Vec<(usize, usize, Result<CaseResult, String>)> = todo
-        .par_iter()
-        .map(|c| {
-            pb.set_message(c.3.clone());
-            let r = run_case(&points[c.0], c.2, files, o).map_err(|e| e.to_string());
-            let r = match (r, &writer) {
-                (Ok(res), Some(w)) => w.append(&c.4, &res).map(|_| res).map_err(|e| e.to_string()),
-                (r, _) => r,
-            };
-            pb.inc(1);
-            (c.0, c.1, r)
-        })
-        .collect();
+    // Longest first from one shared queue (greedy list scheduling): every worker takes the
+    // next case of `todo` as it finishes one, so the 300 s turbulence runs do not pile up at
+    // the end of one thread's share.
+    let next = AtomicUsize::new(0);
+    let flown_m: Mutex<Vec<Flown>> = Mutex::new(Vec::new());
+    let workers = rayon::current_num_threads().max(1);
+    rayon::scope(|sc| {
+        for _ in 0..workers {
+            sc.spawn(|_| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(c) = todo.get(i) else { break };
+                pb.set_message(c.3.clone());
+                let r = run_case(&points[c.0], c.2, files, o).map_err(|e| e.to_string());
+                let r = match (r, &writer) {
+                    (Ok(res), Some(w)) => {
+                        w.append(&c.4, &res).map(|_| res).map_err(|e| e.to_string())
+                    }
+                    (r, _) => r,
+                };
+                pb.inc(1);
+                if let Ok(mut v) = flown_m.lock() {
+                    v.push((c.0, c.1, r));
+                }
+            });
+        }
+    });
+    let flown = flown_m.into_inner().unwrap_or_default();
     pb.finish_and_clear();
     let cases_s = t1.elapsed().as_secs_f64();
     let mut results: Vec<(usize, usize, CaseResult)> = Vec::new();
