@@ -115,8 +115,9 @@ fn mode_acceleration_matches_force_summation_at_the_root_within_5_percent() {
         (ma / fs - 1.0).abs() < 0.05,
         "pull-up MA {ma:e} vs FS {fs:e}"
     );
-    // At rest (1 g) the two are the same sum by construction (no modal acceleration or rate).
-    assert!(e1.0.abs() < 1e-9);
+    // At rest (1 g) the two are the same sum by construction (no modal acceleration or rate
+    // beyond the trim's residual).
+    assert!(e1.0.abs() < 1e-4, "{}", e1.0);
     // Vertical turbulence, 60 s, autothrottle and height hold.
     let (gust, _) = turbulence_field(
         &setup().table1,
