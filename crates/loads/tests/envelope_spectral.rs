@@ -98,3 +98,79 @@ fn time_and_frequency_domain_a_bar_agree_within_10_percent_at_the_root() {
         f.a_bar
     );
 }
+
+#[test]
+fn with_the_fcs_time_and_frequency_domain_a_bar_agree_within_10_percent_at_the_root() {
+    use aircraft::fcs::{FlightControlSystem, PilotCommands, TimedCommands};
+    use aircraft::runner::frame_step;
+    use loads::envelope::spectral::vertical_a_bar_with_fcs;
+    let s = setup();
+    let pp = &s.table1;
+    let (t_rec, sigma) = (300.0, 5.0);
+    let (gust, sigma_gust) = turbulence_field(
+        pp,
+        TurbulenceAxes::Vertical,
+        sigma,
+        t_rec,
+        100.0,
+        case_seed(2014, "spectral_fcs"),
+    )
+    .unwrap();
+    let mut fcs = FlightControlSystem::new(
+        &s.fcs,
+        &s.acts,
+        &pp.model,
+        &pp.trim.controls,
+        &pp.trim.x,
+        TimedCommands(|_| PilotCommands::default()),
+        3,
+    )
+    .unwrap();
+    let frame = fcs.clock().dt_s();
+    let dt = frame_step(Some(frame), default_step(&pp.model, pp.trim.tas_m_s));
+    let spf = (frame / dt).round() as usize;
+    let mut sim = Simulation::new(pp.model.clone(), pp.trim.x.clone(), dt).unwrap();
+    let mut hist = TimeHistory::new(
+        &pp.model,
+        50.0,
+        TimeHistoryOptions {
+            n_states: 0,
+            loads: true,
+        },
+    )
+    .unwrap();
+    let steps = (t_rec / dt).round() as usize;
+    let mut recs: [&mut dyn Recorder; 1] = [&mut hist];
+    runner::run(
+        &mut sim,
+        &gust,
+        &mut fcs,
+        &pp.trim.controls,
+        spf,
+        steps,
+        &mut recs,
+    )
+    .unwrap();
+    let root = hist.recovery().unwrap().root(Component::WingRight).unwrap();
+    let loads = hist.loads.as_ref().unwrap();
+    let b = loads.column(&loads.header[1 + 5 * root + 1]).unwrap();
+    let mean = b.iter().sum::<f64>() / b.len() as f64;
+    let sd = (b.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / b.len() as f64).sqrt();
+    let a_time = sd / sigma_gust;
+    let spec = atmos::TurbulenceSpec::cs25(sigma).unwrap();
+    let f = vertical_a_bar_with_fcs(&pp.model, &pp.trim, &s.fcs, &s.acts, &spec, t_rec).unwrap();
+    eprintln!(
+        "root bending (elastic axis), FCS closed loop: Ā time {a_time:.5e}, frequency {:.5e} \
+         ({:+.1} %; {} slabs, {} states), N0 frequency {:.3}/s",
+        f.a_bar,
+        100.0 * (f.a_bar / a_time - 1.0),
+        f.slabs,
+        f.states,
+        f.n0_per_s
+    );
+    assert!(
+        (f.a_bar / a_time - 1.0).abs() < 0.10,
+        "Ā time {a_time:e} vs frequency {:e}",
+        f.a_bar
+    );
+}

@@ -234,3 +234,192 @@ fn solve_hessenberg(
     }
     y
 }
+
+/// The closed-loop form of [`vertical_a_bar`]: the sampled aircraft with the FCS's sensor
+/// signals and the linear FCS (`aircraft::fcs::linear`: C*, roll and yaw laws with their
+/// sensors, notches and actuators, the roll law in attitude hold; autothrottle and height hold
+/// not in the linear form), closed as `fcs::linear::closed_loop` closes it, with the gust slabs
+/// as extra inputs of the sampled aircraft — their columns in the aircraft's `B` and in the
+/// sensor rows (the IRU load factor and rates, the air-data β and airspeed see the gust at
+/// once) — held over each frame like the controls. Then `H(e^{jωT})` of the discrete closed
+/// loop and the same integrals as [`vertical_a_bar`] up to 200 rad/s (below π/T).
+pub fn vertical_a_bar_with_fcs(
+    model: &FlexibleAircraft,
+    trim: &TrimResult,
+    cfg: &aircraft::fcs::FcsConfig,
+    acts: &aircraft::fcs::config::ActuatorsFile,
+    spec: &atmos::TurbulenceSpec,
+    record_s: f64,
+) -> Result<SpectralAbar, EnvelopeError> {
+    use aircraft::fcs::linear::closed_loop::{runner_eval_delay, sample_aircraft, sensor_rows};
+    use aircraft::fcs::linear::{linear_fcs, LinearOptions, ACTUATION_INPUTS, LAW_COMMANDS};
+    use aircraft::fcs::SensorPoint;
+    let mut m = model.clone();
+    let lin = linearize(&mut m, trim)?;
+    let name = "wing_right_root_bending_nm";
+    let row = lin
+        .outputs
+        .iter()
+        .position(|o| o == name)
+        .ok_or_else(|| EnvelopeError::range("output", name, "an output of the linear model"))?;
+    let iru = SensorPoint::new(&m, "IRU", Component::Fuselage, cfg.sensors.iru_position_m)?;
+    let (c_s, d_s, _) = sensor_rows(&mut m, trim, &lin, &iru);
+    let l = m.layout();
+    let n = lin.a.nrows();
+    let g0 = m.options().gravity_m_s2;
+    let mut rec = LoadsRecovery::new(&m)?;
+    let root = rec
+        .root(Component::WingRight)
+        .ok_or_else(|| EnvelopeError::range("stations", "none", "a right-wing root"))?;
+    let mut sections = vec![SectionLoads::default(); rec.n_stations()];
+    let mut x = trim.x.clone();
+    x[l.pos] = 0.0;
+    x[l.pos + 1] = 0.0;
+    let u = trim.controls;
+    let mut dx = vec![0.0; l.len];
+    let h = 0.01;
+    // f (linear state), root bending, the 8 sensor signals under a slab gust.
+    let mut eval = |m: &mut FlexibleAircraft, g: &SlabGust| -> (Vec<f64>, f64, [f64; 8]) {
+        let o = m.outputs(0.0, &x, &u, g, &mut dx);
+        let mut fl = vec![0.0; n];
+        fl[0..3].copy_from_slice(&dx[l.vel..l.vel + 3]);
+        fl[3..6].copy_from_slice(&dx[l.rates..l.rates + 3]);
+        fl[N_RIGID_LIN..].copy_from_slice(&dx[l.eta..]);
+        let mo = iru.measure(m, &x, &dx);
+        let e = aircraft::dynamics::quaternion::to_euler(&x[l.quat..l.quat + 4]);
+        let s = [
+            mo.rate_rad_s[0],
+            mo.rate_rad_s[1],
+            mo.rate_rad_s[2],
+            mo.nz(g0),
+            e[0] + mo.rotation_rad[0],
+            e[1] + mo.rotation_rad[1],
+            o.beta_rad,
+            o.tas_m_s,
+        ];
+        rec.force_summation(m, &x, &dx, &mut sections);
+        (fl, sections[root].bending_nm, s)
+    };
+    let (mut bcols, mut dcols, mut scols, mut xs) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for k in -90..70 {
+        let (lo, hi) = (k as f64, k as f64 + 1.0);
+        let (fp, yp, sp) = eval(
+            &mut m,
+            &SlabGust {
+                lo,
+                hi,
+                w_down_mps: h,
+            },
+        );
+        let (fm, ym, sm) = eval(
+            &mut m,
+            &SlabGust {
+                lo,
+                hi,
+                w_down_mps: -h,
+            },
+        );
+        let b: Vec<f64> = fp
+            .iter()
+            .zip(&fm)
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect();
+        let d = (yp - ym) / (2.0 * h);
+        let sd: Vec<f64> = (0..8).map(|i| (sp[i] - sm[i]) / (2.0 * h)).collect();
+        if b.iter().any(|v| *v != 0.0) || d != 0.0 {
+            bcols.push(b);
+            dcols.push(d);
+            scols.push(sd);
+            xs.push(0.5 * (lo + hi));
+        }
+    }
+    let ng = xs.len();
+    let mi = lin.b.ncols();
+    let mut la = lin.clone();
+    la.b = DMatrix::zeros(n, mi + ng);
+    la.b.view_mut((0, 0), (n, mi)).copy_from(&lin.b);
+    let p = lin.d.nrows();
+    la.d = DMatrix::zeros(p, mi + ng);
+    la.d.view_mut((0, 0), (p, mi)).copy_from(&lin.d);
+    let mut ds_aug = DMatrix::zeros(8, mi + ng);
+    ds_aug.view_mut((0, 0), (8, mi)).copy_from(&d_s);
+    let names: Vec<String> = (0..ng).map(|k| format!("gust_slab_{k}")).collect();
+    for (k, ((b, d), sc)) in bcols.iter().zip(&dcols).zip(&scols).enumerate() {
+        la.b.column_mut(mi + k).copy_from_slice(b);
+        la.d[(row, mi + k)] = *d;
+        ds_aug.column_mut(mi + k).copy_from_slice(sc);
+    }
+    la.inputs.extend(names.iter().cloned());
+    la.u0.extend(std::iter::repeat_n(0.0, ng));
+    let dt = 1.0 / cfg.frame_rate_hz;
+    let delay = runner_eval_delay(&m, trim.tas_m_s, dt);
+    let ac = sample_aircraft(&la, &c_s, &ds_aug, dt, delay)?;
+    let fcs = linear_fcs(cfg, acts, &m, trim, &LinearOptions::default())?;
+    let wires: Vec<lti::DiscreteStateSpace> = (0..3)
+        .map(|i| lti::DiscreteStateSpace {
+            a: DMatrix::zeros(0, 0),
+            b: DMatrix::zeros(0, 1),
+            c: DMatrix::zeros(1, 0),
+            d: DMatrix::from_element(1, 1, 1.0),
+            dt,
+            inputs: vec![LAW_COMMANDS[i].to_string()],
+            outputs: vec![ACTUATION_INPUTS[i].to_string()],
+            states: vec![],
+        })
+        .collect();
+    let mut all = vec![&ac, &fcs.laws, &fcs.actuation];
+    all.extend(wires.iter());
+    // The pilot's inputs stay external (and zero); the gust slabs follow them.
+    let np = aircraft::fcs::linear::PILOT_INPUTS.len();
+    let mut inputs: Vec<&str> = aircraft::fcs::linear::PILOT_INPUTS.to_vec();
+    inputs.extend(names.iter().map(|s| s.as_str()));
+    let cl = aircraft::fcs::connect_discrete(&all, |ss| {
+        let r: Vec<&lti::StateSpace> = ss.iter().collect();
+        lti::interconnect(&r, &inputs, &[name])
+    })?;
+    let nc = cl.a.nrows();
+    let (q, hm) = nalgebra::Hessenberg::new(cl.a.clone()).unpack();
+    let qt = q.transpose();
+    let bq: Vec<Vec<f64>> = (0..ng)
+        .map(|k| (&qt * cl.b.column(np + k)).iter().copied().collect())
+        .collect();
+    let cq: Vec<f64> = (cl.c.row(0) * &q).iter().copied().collect();
+    let v = trim.tas_m_s;
+    let omega_min = 2.0 * std::f64::consts::PI / record_s;
+    let n_w = 2500;
+    let (lw0, lw1) = (omega_min.ln(), 200f64.ln());
+    let mut prev: Option<(f64, f64, f64)> = None;
+    let (mut i_load, mut i_load2, mut i_gust) = (0.0, 0.0, 0.0);
+    for i in 0..n_w {
+        let w = (lw0 + (lw1 - lw0) * i as f64 / (n_w - 1) as f64).exp();
+        let mut rhs = vec![Complex::new(0.0, 0.0); nc];
+        let mut dsum = Complex::new(0.0, 0.0);
+        for (k, &xk) in xs.iter().enumerate() {
+            let p = Complex::from_polar(1.0, w * xk / v);
+            for (r, bv) in rhs.iter_mut().zip(&bq[k]) {
+                *r += p * *bv;
+            }
+            dsum += p * cl.d[(0, np + k)];
+        }
+        let y = solve_hessenberg(&hm, Complex::from_polar(1.0, w * dt), rhs);
+        let hw: Complex<f64> = cq.iter().zip(&y).map(|(c, v)| v * *c).sum::<Complex<f64>>() + dsum;
+        let phi = spec.temporal_psd(atmos::Axis::W, w, v);
+        let g2 = hw.norm_sqr() * phi;
+        if let Some((w0, a0, s0)) = prev {
+            let dw = w - w0;
+            i_load += 0.5 * dw * (a0 + g2);
+            i_load2 += 0.5 * dw * (w0 * w0 * a0 + w * w * g2);
+            i_gust += 0.5 * dw * (s0 + phi);
+        }
+        prev = Some((w, g2, phi));
+    }
+    Ok(SpectralAbar {
+        output: name.into(),
+        a_bar: (i_load / i_gust).sqrt(),
+        n0_per_s: (i_load2 / i_load).sqrt() / (2.0 * std::f64::consts::PI),
+        slabs: ng,
+        omega_min_rad_s: omega_min,
+        states: nc,
+    })
+}
