@@ -139,5 +139,44 @@ fn roll_and_yaw_load_the_wings_antisymmetrically() {
             "{}: flown {:.1} s, nz {:.3} .. {:.3}; root bending right {:.4e} .. {:.4e}, left {:.4e} .. {:.4e}; {:.3} s",
             case.label(), c.flown_s, c.nz_range_g.0, c.nz_range_g.1, br.min.value, br.max.value, bl.min.value, bl.max.value, c.wall_s
         );
+        check(case, &c, br.max.value, bl.max.value);
+    }
+}
+
+/// What each manoeuvre must do, against the C* law's stick gearing (`n = 1 + (n_max − 1)·stick`)
+/// and the symmetry of the aircraft (a symmetric manoeuvre loads both wings alike, a rolling or
+/// yawing one does not).
+fn check(case: CaseKind, c: &loads::envelope::CaseResult, right_max: f64, left_max: f64) {
+    let (lo, hi) = c.nz_range_g;
+    let asym = (right_max - left_max).abs() / right_max.abs().max(left_max.abs());
+    match case {
+        CaseKind::Roll { n_g } if n_g > 1.5 => {
+            assert!(
+                (hi - n_g).abs() < 0.15,
+                "{}: n_max {hi} for {n_g} g",
+                case.label()
+            );
+            assert!(
+                asym > 0.01,
+                "{}: right {right_max:e} left {left_max:e}",
+                case.label()
+            );
+        }
+        CaseKind::Roll { .. } | CaseKind::Yaw => {
+            assert!(lo > 0.8 && hi < 1.2, "{}: nz {lo} .. {hi}", case.label());
+            assert!(
+                asym > 0.02,
+                "{}: right {right_max:e} left {left_max:e}",
+                case.label()
+            );
+        }
+        CaseKind::PitchChecked => {
+            assert!(hi > 2.3 && lo < 1.0, "checked: nz {lo} .. {hi}");
+            assert!(
+                asym < 1e-3,
+                "checked: right {right_max:e} left {left_max:e}"
+            );
+        }
+        _ => {}
     }
 }
