@@ -38,6 +38,9 @@ enum Command {
     Campaign(cli::campaign::Args),
     /// Merge the shard folders of one campaign into what one run gives.
     Merge(cli::campaign::MergeArgs),
+    /// The loads envelope: CS-25 book cases, discrete gusts and continuous turbulence over a
+    /// flight-point grid.
+    Envelope(cli::envelope::Args),
 }
 
 /// Every option that takes a value accepts a negative number after a space (`--seed -1`), in
@@ -94,6 +97,7 @@ fn main() {
         Command::Fly(a) => cli::fly::run(a),
         Command::Campaign(a) => cli::campaign::run(a),
         Command::Merge(a) => cli::campaign::merge(a),
+        Command::Envelope(a) => cli::envelope::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

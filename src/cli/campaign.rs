@@ -219,7 +219,8 @@ pub fn execute(args: &Args, out: &Path, progress_bar: bool) -> CliResult<Campaig
 
 /// The `campaign/<task>` stage of `flightloads run`: the scenario's campaign of `task` flying
 /// the run's `reference` trajectory with the run's `population` (or the embedded one), seeded
-/// `seed`, into `dir`; returns `campaign.json`.
+/// `seed`, into `dir`, compared with the run's `envelope` when it has one; returns
+/// `campaign.json`.
 pub fn stage(
     task: &str,
     c: &crate::scenario::CampaignStage,
@@ -227,6 +228,7 @@ pub fn stage(
     dir: &Path,
     reference: &Path,
     population: Option<&Path>,
+    envelope: Option<&Path>,
 ) -> CliResult<serde_json::Value> {
     let args = Args {
         setup: SetupArgs {
@@ -245,7 +247,7 @@ pub fn stage(
         seed,
         shard: None,
         threads: None,
-        envelope: None,
+        envelope: envelope.map(Path::to_path_buf),
         out: dir.to_path_buf(),
     };
     let s = execute(&args, dir, false)?;

@@ -2,6 +2,7 @@
 
 pub mod aircraft;
 pub mod campaign;
+pub mod envelope;
 pub mod experiment;
 pub mod fcs;
 pub mod fcs_margins;

@@ -183,6 +183,12 @@ fn stages<'a>(sc: &'a Scenario, root: &Path, out: &Path) -> CliResult<Vec<Stage<
             Box::new(|seed, dir| super::fcs_step::stage(seed, dir).map(StageSummary::Other)),
         );
     }
+    if sc.aircraft.envelope {
+        add(
+            "aircraft/envelope".into(),
+            Box::new(|seed, dir| super::envelope::stage(seed, dir).map(StageSummary::Other)),
+        );
+    }
     for task in &sc.campaign.tasks {
         if !sc.trajectory.tasks.iter().any(|t| t == task) {
             return Err(CliError::input(format!(
@@ -191,17 +197,30 @@ fn stages<'a>(sc: &'a Scenario, root: &Path, out: &Path) -> CliResult<Vec<Stage<
             )));
         }
         let reference = trajectory_dir(root, task).join("trajectory.csv");
-        // The panel's population when the run identifies one, else the embedded one.
+        // The panel's population when the run identifies one, else the embedded one; the
+        // run's loads envelope to compare with when it computes one.
         let population = sc
             .pilot
             .panel
             .then(|| root.join("pilot/panel/population.json"));
+        let envelope = sc
+            .aircraft
+            .envelope
+            .then(|| root.join("aircraft/envelope/envelope.csv"));
         let (t, c) = (task.clone(), sc.campaign.clone());
         add(
             format!("campaign/{}", task_stage_name(task)),
             Box::new(move |seed, dir| {
-                super::campaign::stage(&t, &c, seed, dir, &reference, population.as_deref())
-                    .map(StageSummary::Other)
+                super::campaign::stage(
+                    &t,
+                    &c,
+                    seed,
+                    dir,
+                    &reference,
+                    population.as_deref(),
+                    envelope.as_deref(),
+                )
+                .map(StageSummary::Other)
             }),
         );
     }

@@ -3,3 +3,4 @@
 //! and the loads envelope.
 
 pub mod campaign;
+pub mod envelope;
