@@ -146,3 +146,39 @@ fn bad_input_is_one_line_exit_2_and_nothing_is_written() {
     assert!(e.contains("g.csv") && e.contains("row 1"), "{e}");
     assert!(!out.exists());
 }
+
+#[test]
+fn an_interrupted_run_resumes_from_the_journal_beside_the_folder() {
+    let dir = Scratch::created("cli-envelope", "resume");
+    let grid = dir.join("grid.csv");
+    std::fs::write(&grid, "name,mach,alt_ft,mass_kg\ntable1,0.6,12000,290000\n").unwrap();
+    let out = dir.join("out");
+    let args = ["--grid", grid.to_str().unwrap(), "--cases", "pitch"];
+    let o = envelope(&args, &out);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("envelope.csv")).unwrap();
+    // As if the run had stopped after its first case: the journal beside the folder holds one
+    // finished case and there is no output folder yet.
+    let journal = std::fs::read_to_string(out.join("cases.jsonl")).unwrap();
+    let first = journal.lines().next().unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
+    let side = dir.join(".out.envelope-journal.jsonl");
+    std::fs::write(&side, format!("{first}\n{{\"torn\": ")).unwrap();
+    let o = envelope(&args, &out);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = json(&out.join("envelope.json"));
+    assert_eq!(s["n_resumed"], 1);
+    assert_eq!(s["n_cases"], 3);
+    assert_eq!(
+        std::fs::read_to_string(out.join("envelope.csv")).unwrap(),
+        csv
+    );
+    assert!(!side.exists());
+    // The folder's journal holds every case on a line of its own (the torn line stays apart).
+    let lines = std::fs::read_to_string(out.join("cases.jsonl")).unwrap();
+    let whole = lines
+        .lines()
+        .filter(|l| serde_json::from_str::<serde_json::Value>(l).is_ok())
+        .count();
+    assert_eq!(whole, 3, "{lines}");
+}

@@ -50,16 +50,24 @@ pub fn read_finished(
 }
 
 impl Journal {
-    /// Open `path` for appending (created if missing).
+    /// Open `path` for appending (created if missing). A torn last line (a run stopped while
+    /// writing it) is closed with a newline first, so the next case starts a line of its own.
     pub fn open(path: &Path) -> Result<Self, EnvelopeError> {
-        let file = OpenOptions::new()
+        let err = |e: std::io::Error| EnvelopeError::Journal {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        let torn = std::fs::read(path)
+            .ok()
+            .is_some_and(|b| b.last().is_some_and(|&c| c != b'\n'));
+        let mut file = OpenOptions::new()
             .create(true)
             .append(true)
             .open(path)
-            .map_err(|e| EnvelopeError::Journal {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            })?;
+            .map_err(err)?;
+        if torn {
+            file.write_all(b"\n").map_err(err)?;
+        }
         Ok(Self {
             path: path.to_path_buf(),
             file: Mutex::new(file),
