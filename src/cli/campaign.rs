@@ -359,8 +359,13 @@ fn figures(
     };
     Figure::grid(
         vec![
-            panel("Right-wing bending moment", "bending", "bending_ea_nm", 1),
-            panel("Right-wing torsion", "torsion", "torsion_ea_nm", 2),
+            panel(
+                "Right-wing bending moment",
+                "bending",
+                "bending_stream_nm",
+                1,
+            ),
+            panel("Right-wing torsion", "torsion", "torsion_stream_nm", 2),
         ],
         2,
         1,

@@ -271,7 +271,8 @@ fn figures(staging: &Staging, reference: &pvs::Reference, f: &Flight) -> CliResu
     wing_loads_figure(staging, f)
 }
 
-/// Right-wing bending and torsion at the root and mid-span against time.
+/// Right-wing bending and torsion (streamwise axes) at the root (side of body) and mid-span
+/// against time.
 fn wing_loads_figure(staging: &Staging, f: &Flight) -> CliResult {
     let Some(loads) = f.history.as_ref().and_then(|h| h.loads.as_ref()) else {
         return Ok(());
@@ -281,7 +282,8 @@ fn wing_loads_figure(staging: &Staging, f: &Flight) -> CliResult {
         .iter()
         .filter(|s| s.component == "wing_right")
         .collect();
-    let (Some(root), Some(tip)) = (wing.first(), wing.last()) else {
+    let root = wing.iter().find(|s| s.side_of_body).or(wing.first());
+    let (Some(root), Some(tip)) = (root, wing.last()) else {
         return Err(CliError::failure("the aircraft has no right-wing stations"));
     };
     let half = tip.y_m * 0.5;
@@ -297,16 +299,20 @@ fn wing_loads_figure(staging: &Staging, f: &Flight) -> CliResult {
     let bending = Panel::new("Right-wing bending moment", "t (s)", "MN m")
         .with(Series::line(
             format!("root (y = {:.1} m)", root.y_m),
-            col(root, "bending_ea_nm"),
+            col(root, "bending_stream_nm"),
             0,
         ))
         .with(Series::line(
             format!("mid-span (y = {:.1} m)", mid.y_m),
-            col(mid, "bending_ea_nm"),
+            col(mid, "bending_stream_nm"),
             2,
         ));
-    let torsion = Panel::new("Right-wing torsion", "t (s)", "MN m")
-        .with(Series::line("root", col(root, "torsion_ea_nm"), 0))
-        .with(Series::line("mid-span", col(mid, "torsion_ea_nm"), 2));
+    let torsion = Panel::new("Right-wing torsion (body y axis)", "t (s)", "MN m")
+        .with(Series::line(
+            "side of body",
+            col(root, "torsion_stream_nm"),
+            0,
+        ))
+        .with(Series::line("mid-span", col(mid, "torsion_stream_nm"), 2));
     Figure::grid(vec![bending, torsion], 2, 1).save(&staging.path("wing_loads"))
 }

@@ -382,7 +382,7 @@ fn exceedances_of_an_envelope_are_counted_per_station() {
     let x = e.stations.iter().find(|x| x.samples_above > 0).unwrap();
     assert_eq!(
         (x.station.as_str(), x.quantity, x.samples_above),
-        (name.as_str(), "bending_ea_nm", 3)
+        (name.as_str(), "bending_stream_nm", 3)
     );
     assert!((x.p_above - 0.5).abs() < 1e-12);
     assert!(dir.join("exceedance.csv").exists());

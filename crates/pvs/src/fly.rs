@@ -17,7 +17,7 @@ use aircraft::fcs::{ActuatorsFile, FcsConfig, FlightControlSystem, Switchable};
 use aircraft::loads::LoadsRecovery;
 use aircraft::model::{Aircraft, Airframe, FlexibleAircraft, ModelOptions};
 use aircraft::runner::recorder::{Extreme, TimeHistoryOptions};
-use aircraft::runner::{self, frame_step, LoadExtremes, Recorder, TimeHistory};
+use aircraft::runner::{self, frame_step, LoadAxes, LoadExtremes, Recorder, TimeHistory};
 use aircraft::simulation::{default_step, Simulation};
 use aircraft::structure::Component;
 use aircraft::trim::{trim, FlightPoint, TrimOptions, TrimResult};
@@ -270,11 +270,11 @@ pub struct FlightSummary {
     pub saturated_pitch_fraction: f64,
     /// Fraction of frames with the roll stick on its stop.
     pub saturated_roll_fraction: f64,
-    /// Right-wing root bending moment, largest and smallest (N m).
+    /// Right-wing root (side-of-body) bending moment about the streamwise axis, largest (N m).
     pub root_bending_max_nm: f64,
     /// Smallest right-wing root bending moment (N m).
     pub root_bending_min_nm: f64,
-    /// Right-wing root torsion, largest and smallest (N m).
+    /// Right-wing root torsion about the body y axis through it, largest (N m).
     pub root_torsion_max_nm: f64,
     /// Smallest right-wing root torsion (N m).
     pub root_torsion_min_nm: f64,
@@ -285,7 +285,9 @@ pub struct FlightSummary {
 pub struct Flight {
     /// The summary.
     pub summary: FlightSummary,
-    /// Per station `[shear, bending, torsion]` extremes over every integration step.
+    /// Per station `[shear, bending, torsion]` extremes over every integration step, bending and
+    /// torsion about the streamwise axes (those of the loads envelope and the paper's Figs.
+    /// 15–16: [`LoadAxes::Streamwise`]).
     pub extremes: Vec<[Extreme; 3]>,
     /// The stations.
     pub stations: Vec<StationInfo>,
@@ -368,7 +370,7 @@ pub fn fly(
     let (dt, spf) = setup.step;
     let steps = setup.frames * spf;
     let mut sim = Simulation::new(setup.model.clone(), setup.trim.x.clone(), dt)?;
-    let mut extremes = LoadExtremes::new(&setup.model)?;
+    let mut extremes = LoadExtremes::with_axes(&setup.model, LoadAxes::Streamwise)?;
     let mut nz = NzExtremes::default();
     let mut history = record_rate_hz
         .map(|r| {

@@ -36,7 +36,7 @@ pub mod validity;
 
 pub use control_history::ControlHistory;
 pub use controller::{Controller, FnController, Frame};
-pub use recorder::{LoadExtremes, Recorder, Snapshot, TimeHistory};
+pub use recorder::{LoadAxes, LoadExtremes, Recorder, Snapshot, TimeHistory};
 pub use time_table::TimeTable;
 pub use validity::{Departure, Envelope, ValidityMonitor};
 

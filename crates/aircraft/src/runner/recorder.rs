@@ -308,24 +308,44 @@ impl Extreme {
     }
 }
 
+/// The axes a [`LoadExtremes`] recorder resolves bending and torsion on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LoadAxes {
+    /// About the elastic axis: bending about `span × up` normal to it, torsion about it
+    /// ([`SectionLoads::bending_nm`], [`SectionLoads::torsion_nm`]).
+    #[default]
+    ElasticAxis,
+    /// About the streamwise axes through the station: bending about body x, torsion about body
+    /// y ([`SectionLoads::bending_stream_nm`], [`SectionLoads::torsion_stream_nm`]) — the axes
+    /// of the loads envelope and of the paper's Figs. 15–16.
+    Streamwise,
+}
+
 /// Running extremes of the shear, bending moment and torsion at every load station over every
 /// model evaluation of the run (every integration step: no peak between output samples is lost).
 #[derive(Debug, Clone)]
 pub struct LoadExtremes {
     recovery: LoadsRecovery,
     sections: Vec<SectionLoads>,
+    axes: LoadAxes,
     /// Per station `[shear, bending, torsion]`.
     pub extremes: Vec<[Extreme; 3]>,
 }
 
 impl LoadExtremes {
-    /// A recorder for `model`'s load stations.
+    /// A recorder for `model`'s load stations, bending and torsion about the elastic axis.
     pub fn new(model: &FlexibleAircraft) -> Result<Self, AircraftError> {
+        Self::with_axes(model, LoadAxes::ElasticAxis)
+    }
+
+    /// A recorder for `model`'s load stations with bending and torsion on `axes`.
+    pub fn with_axes(model: &FlexibleAircraft, axes: LoadAxes) -> Result<Self, AircraftError> {
         let recovery = LoadsRecovery::new(model)?;
         let n = recovery.n_stations();
         Ok(Self {
             recovery,
             sections: vec![SectionLoads::default(); n],
+            axes,
             extremes: vec![[Extreme::default(); 3]; n],
         })
     }
@@ -340,10 +360,16 @@ impl Recorder for LoadExtremes {
     fn record(&mut self, s: &Snapshot<'_>) -> Result<(), AircraftError> {
         self.recovery
             .force_summation(s.model, s.x, s.dx, &mut self.sections);
+        let stream = self.axes == LoadAxes::Streamwise;
         for (e, f) in self.extremes.iter_mut().zip(&self.sections) {
+            let (b, t) = if stream {
+                (f.bending_stream_nm, f.torsion_stream_nm)
+            } else {
+                (f.bending_nm, f.torsion_nm)
+            };
             e[0].add(f.shear_n, s.t_s);
-            e[1].add(f.bending_nm, s.t_s);
-            e[2].add(f.torsion_nm, s.t_s);
+            e[1].add(b, s.t_s);
+            e[2].add(t, s.t_s);
         }
         Ok(())
     }

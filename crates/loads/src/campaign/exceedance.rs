@@ -3,7 +3,7 @@
 //!
 //! The envelope is `envelope.csv` of `flightloads envelope` (`station_y_m, station, component`,
 //! then per quantity `shear_n`, `bending_nm`, `torsion_nm` — shear, and bending and torsion
-//! about the elastic axis, as the campaign's — the `…_max, …_max_case, …_min, …_min_case`);
+//! about the streamwise axes, as the campaign's — the `…_max, …_max_case, …_min, …_min_case`);
 //! stations are matched by name. The probability is the fraction of flown samples, with its
 //! binomial standard error `√(p(1 − p)/n)` (and, when no sample exceeds, the 95 % upper bound
 //! `3/n` of the rule of three).
@@ -66,7 +66,7 @@ pub struct StationExceedance {
     pub component: String,
     /// Spanwise y (m).
     pub station_y_m: f64,
-    /// `shear_n`, `bending_ea_nm` or `torsion_ea_nm`.
+    /// `shear_n`, `bending_stream_nm` or `torsion_stream_nm`.
     pub quantity: &'static str,
     /// The envelope's maximum and minimum.
     pub envelope_max: f64,

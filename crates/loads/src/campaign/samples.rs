@@ -3,7 +3,8 @@
 //!
 //! Columns: `index, status (ok|failed), reason, remnant_seed, turbulence_seed`, the drawn pilot
 //! values (`pitch.k_e_per_deg`, …), the flight's summary ([`METRICS`]), then per station and
-//! quantity (`shear_n`, `bending_ea_nm`, `torsion_ea_nm`: about the elastic axis) its peak, the peak's time, its trough and
+//! quantity (`shear_n`, `bending_stream_nm`, `torsion_stream_nm`: bending about the streamwise
+//! body x axis and torsion about body y through the station, the loads envelope's axes) its peak, the peak's time, its trough and
 //! the trough's time: `<station>.<quantity>.max`, `.t_max_s`, `.min`, `.t_min_s`. Floats are
 //! written in Rust's shortest round-trip form, so a row read back is bit for bit the row
 //! written. A failed sample has empty summary and load fields. Rows are in the order samples
@@ -35,7 +36,7 @@ pub const METRICS: [&str; 12] = [
 ];
 
 /// Load quantities per station, in order.
-pub const QUANTITIES: [&str; 3] = ["shear_n", "bending_ea_nm", "torsion_ea_nm"];
+pub const QUANTITIES: [&str; 3] = ["shear_n", "bending_stream_nm", "torsion_stream_nm"];
 
 /// The values of [`METRICS`] of a summary.
 pub fn metrics(s: &FlightSummary) -> [f64; 12] {
