@@ -3,5 +3,6 @@
 //! trajectory into the attitude demands the pilot tracks ([`flight_director`]).
 
 pub mod flight_director;
+pub mod robust;
 
 pub use flight_director::{FlightDirector, FlightDirectorError, TrajectoryPoint};
