@@ -120,9 +120,8 @@ fn zero_width_box_equal_bounds_and_matches_interconnection() {
     let mut worst: f64 = 0.0;
     for k in (0..b.omega_rad_s.len()).step_by(40) {
         let s = sigmas_of_interconnection(&sys, b.omega_rad_s[k]).unwrap();
-        for o in 0..2 {
-            let d = (20.0 * s[o].log10() - b.outputs[o].nominal_db[k]).abs();
-            worst = worst.max(d);
+        for (sv, ob) in s.iter().zip(&b.outputs) {
+            worst = worst.max((20.0 * sv.log10() - ob.nominal_db[k]).abs());
         }
     }
     eprintln!("fast path vs interconnection: max |Δ| = {worst:.3e} dB");
