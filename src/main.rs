@@ -32,6 +32,9 @@ enum Command {
     Experiment(cli::experiment::Args),
     /// The flight control system: step responses against the C* criterion, loop margins.
     Fcs(cli::fcs::Args),
+    /// Robust analysis: closed-loop singular-value bounds of the pilot-vehicle loop over the
+    /// pilot population's quartile box (paper Fig. 13).
+    Robust(cli::robust::Args),
 }
 
 /// Every option that takes a value accepts a negative number after a space (`--seed -1`), in
@@ -85,6 +88,7 @@ fn main() {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Experiment(a) => cli::experiment::run(a),
         Command::Fcs(a) => cli::fcs::run(a),
+        Command::Robust(a) => cli::robust::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -7,6 +7,7 @@ pub mod fcs_margins;
 pub mod fcs_step;
 pub mod gust;
 pub mod pilot;
+pub mod robust;
 pub mod run;
 pub mod simulate;
 pub mod simulate_figure;
