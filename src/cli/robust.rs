@@ -150,6 +150,7 @@ fn task_json(t: &TaskReport) -> Value {
         "low_frequency_width_db": {"attitude": t.low_frequency_width_db[0], "acceleration": t.low_frequency_width_db[1]},
         "mean_width_db": {"attitude": t.mean_width_db[0], "acceleration": t.mean_width_db[1]},
         "acceleration_peaks": t.acceleration_peaks,
+        "acceleration_upper_peaks": t.acceleration_upper_peaks,
         "fixed_parameters": t.param_box.fixed,
         "box": {
             "names": t.param_box.names,

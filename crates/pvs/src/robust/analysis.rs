@@ -73,12 +73,20 @@ impl Evaluator for PilotVehicleLoop {
         self.prepare_pilot(x)
     }
 
+    fn prepare_from(&self, prev: &PreparedPilot, x_prev: &[f64], x: &[f64]) -> PreparedPilot {
+        self.prepare_pilot_from(prev, x_prev, x)
+    }
+
     fn sigma(&self, pt: &PreparedPilot, k: usize, out: &mut [f64]) {
         out.copy_from_slice(&self.sigmas_at(pt, k));
     }
 
     fn stability(&self, pt: &PreparedPilot) -> LoopStability {
         PilotVehicleLoop::stability(self, pt)
+    }
+
+    fn stable_on_grid(&self, pt: &PreparedPilot) -> bool {
+        self.stability_on_grid(pt).is_stable()
     }
 
     fn stable_by_eigenvalues(&self, x: &[f64]) -> Option<bool> {
@@ -149,6 +157,8 @@ pub struct TaskReport {
     pub mean_width_db: [f64; 2],
     /// Resonance peaks of the nominal acceleration response, 1–100 rad/s, prominence ≥ 0.5 dB.
     pub acceleration_peaks: Vec<Peak>,
+    /// The same of the acceleration upper bound.
+    pub acceleration_upper_peaks: Vec<Peak>,
 }
 
 impl TaskReport {
@@ -231,7 +241,15 @@ pub fn analyse(
             100.0,
             0.5,
         );
+        let acceleration_upper_peaks = peaks(
+            &bounds.omega_rad_s,
+            &bounds.outputs[1].upper_db,
+            1.0,
+            100.0,
+            0.5,
+        );
         tasks.push(TaskReport {
+            acceleration_upper_peaks,
             task: task.clone(),
             low_frequency_width_db: [width(0, 1.0), width(1, 1.0)],
             mean_width_db: [width(0, f64::INFINITY), width(1, f64::INFINITY)],

@@ -40,10 +40,20 @@ pub trait Evaluator: Sync {
     fn omega_rad_s(&self) -> &[f64];
     /// Prepare the physical point `x`.
     fn prepare(&self, x: &[f64]) -> Self::Point;
+    /// Prepare `x` knowing `prev` was prepared at `x_prev` (the refinement moves one
+    /// coordinate at a time; an evaluator may reuse what did not change).
+    fn prepare_from(&self, _prev: &Self::Point, _x_prev: &[f64], x: &[f64]) -> Self::Point {
+        self.prepare(x)
+    }
     /// Singular value (absolute) of every output at frequency index `k`, into `out`.
     fn sigma(&self, pt: &Self::Point, k: usize, out: &mut [f64]);
     /// The Nyquist test of the loop at `pt`.
     fn stability(&self, pt: &Self::Point) -> LoopStability;
+    /// A cheaper stability check for the refinement's steps: `true` only if the loop at `pt` is
+    /// provably stable (default: [`Self::stability`]).
+    fn stable_on_grid(&self, pt: &Self::Point) -> bool {
+        self.stability(pt).is_stable()
+    }
     /// Decide an unresolved Nyquist test exactly (closed-loop eigenvalues); `None` if not
     /// available.
     fn stable_by_eigenvalues(&self, _x: &[f64]) -> Option<bool> {
@@ -360,10 +370,7 @@ pub fn compute_bounds<E: Evaluator>(eval: &E, bx: &ParamBox, cfg: &BoundsConfig)
         .collect();
     // a refinement step must keep the loop provably stable (resolved Nyquist test; no
     // eigenvalue fallback: an unresolved step is refused)
-    let stable_at = |d: &[f64]| {
-        let x = bx.to_physical(d);
-        eval.stability(&eval.prepare(&x)).is_stable()
-    };
+    let stable_at = |d: &[f64]| eval.stable_on_grid(&eval.prepare(&bx.to_physical(d)));
     let refined: Vec<(Vec<f64>, f64, usize, usize)> = tasks
         .par_iter()
         .map(|&(o, k, sign)| {
@@ -378,6 +385,9 @@ pub fn compute_bounds<E: Evaluator>(eval: &E, bx: &ParamBox, cfg: &BoundsConfig)
             }
             let mut buf = vec![0.0; n_out];
             let mut x = vec![0.0; dim];
+            let x0 = bx.to_physical(&start);
+            // the last prepared point: a step changes one coordinate
+            let mut cache = (eval.prepare(&x0), x0);
             pattern_search(
                 &start,
                 v0,
@@ -386,7 +396,10 @@ pub fn compute_bounds<E: Evaluator>(eval: &E, bx: &ParamBox, cfg: &BoundsConfig)
                 cfg.refine_evals,
                 |d| {
                     bx.to_physical_into(d, &mut x);
-                    eval.sigma(&eval.prepare(&x), k, &mut buf);
+                    let pt = eval.prepare_from(&cache.0, &cache.1, &x);
+                    eval.sigma(&pt, k, &mut buf);
+                    cache.1.copy_from_slice(&x);
+                    cache.0 = pt;
                     buf[o]
                 },
                 stable_at,

@@ -113,6 +113,25 @@ impl ErrorPath {
         }
     }
 
+    /// The error path of `p` discretised directly: `exp([[A₂₂, B₂], [0, 0]] T)` on the 9×9
+    /// Van Loan matrix of the 7 states and 2 inputs (`A₂₂ = A[2.., 2..]`, `B₂ = B[2.., 1..]` of
+    /// Eq. 23). `A` being block lower triangular with the feed-forward states first, this is
+    /// the same block of the full 12×12 ZOH ([`pilot::DiscreteAxis`]) at a third of the cost.
+    pub fn from_params(p: &AxisParams, dt: f64) -> Self {
+        let (a, b, c) = pilot::model::axis_matrices(p);
+        let mut m = SMatrix::<f64, 9, 9>::zeros();
+        m.fixed_view_mut::<7, 7>(0, 0)
+            .copy_from(&(a.fixed_view::<7, 7>(2, 2) * dt));
+        m.fixed_view_mut::<7, 2>(0, 7)
+            .copy_from(&(b.fixed_view::<7, 2>(2, 1) * dt));
+        let e = m.exp();
+        Self {
+            a: e.fixed_view::<7, 7>(0, 0).into_owned(),
+            b: e.fixed_view::<7, 2>(0, 7).into_owned(),
+            c: c.fixed_view::<1, 7>(0, 2).into_owned(),
+        }
+    }
+
     /// `[k_e(z), k_ė(z)]` (stick per rad, stick per rad/s) at `z`: `C (zI − A)⁻¹ B` by block
     /// forward substitution, `zI − A` being block lower triangular with the diagonal blocks
     /// `x_e` (1), `x_ė` (1), delay (2), neuromuscular (3) ([`pilot::model::A_ROW_COLUMNS`]);
@@ -265,10 +284,31 @@ impl PilotVehicleLoop {
 
     /// Discretise both pilot axes of the 30-coordinate physical point `x`.
     pub fn prepare_pilot(&self, x: &[f64]) -> PreparedPilot {
-        let dt = self.plant.dt();
+        PreparedPilot {
+            axes: [self.axis_path(x, 0), self.axis_path(x, 1)],
+        }
+    }
+
+    fn axis_path(&self, x: &[f64], k: usize) -> ErrorPath {
+        let a: [f64; 15] = x[15 * k..15 * (k + 1)].try_into().expect("15 values");
+        ErrorPath::from_params(&AxisParams::from_array(&a), self.plant.dt())
+    }
+
+    /// [`Self::prepare_pilot`] reusing the axes of `prev` (prepared at `x_prev`) whose 15
+    /// parameters did not change.
+    pub fn prepare_pilot_from(
+        &self,
+        prev: &PreparedPilot,
+        x_prev: &[f64],
+        x: &[f64],
+    ) -> PreparedPilot {
         let axis = |k: usize| {
-            let a: [f64; 15] = x[15 * k..15 * (k + 1)].try_into().expect("15 values");
-            ErrorPath::new(&DiscreteAxis::new(&AxisParams::from_array(&a), dt))
+            let r = 15 * k..15 * (k + 1);
+            if x_prev[r.clone()] == x[r] {
+                prev.axes[k]
+            } else {
+                self.axis_path(x, k)
+            }
         };
         PreparedPilot {
             axes: [axis(0), axis(1)],
@@ -357,6 +397,24 @@ impl PilotVehicleLoop {
                     w,
                 )
             },
+        )
+    }
+
+    /// [`Self::stability`] on the grid alone (no bisection: a large phase step leaves the test
+    /// unresolved) — the cheap check of the refinement's steps.
+    pub fn stability_on_grid(&self, pt: &PreparedPilot) -> LoopStability {
+        let dt = self.plant.dt();
+        let nan = Complex::new(f64::NAN, f64::NAN);
+        assess(
+            &self.stability_grid,
+            self.plant.unstable_poles,
+            |i| {
+                let w = self.stability_grid.omega_rad_s[i];
+                let l = Self::algebra(pt, &self.p_stab[i], self.dl_stab[i], w, dt);
+                let (s, d) = sigma_min_det_2x2(&l.return_difference);
+                (d, s)
+            },
+            |_| (nan, f64::NAN),
         )
     }
 
