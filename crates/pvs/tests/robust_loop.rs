@@ -220,3 +220,37 @@ fn full_box_is_not_stable_everywhere() {
         }
     }
 }
+
+/// The acceleration response shows the structural modes. Independent reference: the elastic
+/// modes of the open-loop aircraft (its modal analysis, [`Plant::elastic`]). The upper bound
+/// has a resonance peak within 10 % of a low-frequency wing mode (elastic 1–3: 6.4–8.8 rad/s
+/// here; the paper's 6.9–7.5 rad/s), and the nominal response peaks at the asymmetric wing +
+/// fuselage mode near 14.4 rad/s.
+#[test]
+fn acceleration_shows_the_structural_resonances() {
+    let r = report();
+    let elastic: Vec<f64> = r.elastic_modes.iter().map(|m| m.1).collect();
+    let near_mode = |w: f64, lo: f64, hi: f64| {
+        elastic
+            .iter()
+            .any(|&m| (lo..=hi).contains(&m) && (w / m - 1.0).abs() < 0.1)
+    };
+    for t in &r.tasks {
+        eprintln!(
+            "task {}: upper-bound peaks {:?}",
+            t.task, t.acceleration_upper_peaks
+        );
+        let low = t
+            .acceleration_upper_peaks
+            .iter()
+            .filter(|p| (5.0..10.0).contains(&p.omega_rad_s))
+            .max_by(|a, b| a.prominence_db.total_cmp(&b.prominence_db))
+            .unwrap_or_else(|| panic!("task {}: no upper-bound peak in 5-10 rad/s", t.task));
+        assert!(near_mode(low.omega_rad_s, 6.0, 9.0), "{low:?}");
+        let top = t.acceleration_peaks[..2]
+            .iter()
+            .find(|p| (13.0..16.0).contains(&p.omega_rad_s))
+            .expect("a nominal peak at 13-16 rad/s");
+        assert!(near_mode(top.omega_rad_s, 13.0, 16.0), "{top:?}");
+    }
+}
