@@ -10,11 +10,18 @@ fn bin() -> Command {
 
 const POPULATION: &str = include_str!("../data/pilot/population_panel.json");
 
+/// A named edit of the population and the words its error must contain.
+type Case = (
+    &'static str,
+    fn(&mut serde_json::Value),
+    &'static [&'static str],
+);
+
 /// A bad population is bad input: exit 2, one line naming the parameter and its values, and
 /// nothing written (the checks come before the aircraft is built).
 #[test]
 fn bad_population_exits_2_and_writes_nothing() {
-    let cases: [(&str, fn(&mut serde_json::Value), &[&str]); 3] = [
+    let cases: [Case; 3] = [
         (
             "missing",
             |v| {
