@@ -41,6 +41,9 @@ enum Command {
     /// The loads envelope: CS-25 book cases, discrete gusts and continuous turbulence over a
     /// flight-point grid.
     Envelope(cli::envelope::Args),
+    /// Robust analysis: closed-loop singular-value bounds of the pilot-vehicle loop over the
+    /// pilot population's quartile box (paper Fig. 13).
+    Robust(cli::robust::Args),
 }
 
 /// Every option that takes a value accepts a negative number after a space (`--seed -1`), in
@@ -98,6 +101,7 @@ fn main() {
         Command::Campaign(a) => cli::campaign::run(a),
         Command::Merge(a) => cli::campaign::merge(a),
         Command::Envelope(a) => cli::envelope::run(a),
+        Command::Robust(a) => cli::robust::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

@@ -11,6 +11,7 @@ pub mod flight_setup;
 pub mod fly;
 pub mod gust;
 pub mod pilot;
+pub mod robust;
 pub mod run;
 pub mod simulate;
 pub mod simulate_figure;

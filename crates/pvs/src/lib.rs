@@ -8,7 +8,9 @@
 //!   and path corrections;
 //! * [`closed_loop`] — the pilot model as the flight control system's pilot input;
 //! * [`tunnel`] — the flown path's deviation from the reference path and its tunnel;
-//! * [`fly`] — one pilot-in-the-loop flight of the nonlinear flexible aircraft, with its loads.
+//! * [`fly`] — one pilot-in-the-loop flight of the nonlinear flexible aircraft, with its loads;
+//! * [`robust`] — the linear pilot-vehicle loop under pilot-parameter uncertainty: closed-loop
+//!   singular-value bounds and stability over the population's quartile box.
 
 pub mod closed_loop;
 pub mod error;
@@ -16,6 +18,7 @@ pub mod flight_director;
 pub mod fly;
 pub mod guidance;
 pub mod reference;
+pub mod robust;
 pub mod tunnel;
 
 pub use closed_loop::{FrameRecord, PilotInLoop, ThrottleMode};
