@@ -388,3 +388,29 @@ fn exceedances_of_an_envelope_are_counted_per_station() {
     assert!(dir.join("exceedance.csv").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn turbulence_is_seeded_and_widens_the_loads() {
+    let calm = setup("b");
+    let mut rough = calm.clone();
+    rough.options.turbulence = Some(pvs::TurbulenceOptions {
+        sigma_mps: 3.0,
+        scale_m: 762.0,
+    });
+    let p = pop("b").median();
+    let c = pvs::fly(calm, &p, 1, 1, None).unwrap().summary;
+    let t1 = pvs::fly(&rough, &p, 1, 7, None).unwrap().summary;
+    let t1_again = pvs::fly(&rough, &p, 1, 7, None).unwrap().summary;
+    let t2 = pvs::fly(&rough, &p, 1, 8, None).unwrap().summary;
+    assert_eq!(t1, t1_again, "same seeds, same flight");
+    assert_ne!(t1.root_bending_max_nm, t2.root_bending_max_nm);
+    let range = |s: &pvs::FlightSummary| s.root_bending_max_nm - s.root_bending_min_nm;
+    eprintln!(
+        "root bending range calm {:.2e}, turbulence {:.2e} / {:.2e}",
+        range(&c),
+        range(&t1),
+        range(&t2)
+    );
+    assert!(range(&t1) > range(&c) && range(&t2) > range(&c));
+    assert!(t1.inside_tunnel && t2.inside_tunnel);
+}
