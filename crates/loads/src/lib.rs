@@ -1,4 +1,4 @@
-//! Loads analysis (DESIGN.md §2, floor 4): what the pilot-flown manoeuvres and the
+//! Loads analysis (docs/pipeline.md §Layout): what the pilot-flown manoeuvres and the
 //! certification-style book cases do to the airframe — Monte Carlo pilot-in-the-loop campaigns
 //! and the loads envelope.
 

@@ -225,6 +225,10 @@ impl PilotInput for PilotInLoop<'_> {
         let attitude = [theta - self.start.theta0_rad, phi - self.start.phi0_rad];
         let att_rate = [euler_rates[1], euler_rates[0]];
         let dt = self.demands.dt_s;
+        if k == 0 {
+            // No correction history at the first frame: its rate is taken as zero.
+            self.last_correction = corr;
+        }
         let truth: [Displayed; 2] = std::array::from_fn(|i| {
             let r = sched[i].0 + corr[i];
             let rdot = sched[i].1 + (corr[i] - self.last_correction[i]) / dt;
@@ -234,10 +238,6 @@ impl PilotInput for PilotInLoop<'_> {
                 error_rate: rdot - att_rate[i],
             }
         });
-        if k == 0 {
-            // No correction history at the first frame: its rate is taken as zero.
-            self.last_correction = corr;
-        }
         let sticks = self.pilot.stick();
         let shown = self.pilot.show(truth);
         self.last_correction = corr;

@@ -1,4 +1,4 @@
-//! Pilot-vehicle system (DESIGN.md §2, floor 3): what joins the trajectory generator, the pilot
+//! Pilot-vehicle system (docs/pipeline.md §Layout): what joins the trajectory generator, the pilot
 //! models and the aircraft.
 //!
 //! * [`flight_director`] — the attitude demands of a reference trajectory for the

@@ -1,4 +1,4 @@
-//! Monte Carlo pilot-in-the-loop campaigns (DESIGN.md §1, paper Sec. VI, Figs. 15–16): N
+//! Monte Carlo pilot-in-the-loop campaigns (docs/pipeline.md, paper Sec. VI, Figs. 15–16): N
 //! flights of one reference trajectory, each by a pilot drawn from an identified population
 //! ([`population`]) with its own remnant and, optionally, turbulence; per sample the peaks and
 //! troughs of every load at every station ([`samples`]); across samples the worst case,
@@ -248,7 +248,7 @@ impl Campaign<'_> {
     /// Fly sample `i` into its row (a flight that fails is a failed row with the reason).
     pub fn sample(&self, i: u64) -> SampleRow {
         let seeds = SampleSeeds::of(self.identity.seed, i);
-        let (pilot, _) = self.population.draw(seeds.pilot);
+        let pilot = self.population.draw(seeds.pilot);
         let params = self.population.values(&pilot);
         let base = SampleRow {
             index: i,

@@ -173,12 +173,12 @@ impl PilotPopulation {
         self.pilot_at(&vec![0.5; self.drawn.len()])
     }
 
-    /// Sample `i`'s pilot and its quantiles: `u` from `ChaCha8Rng(seed)` (stream 0), one per
-    /// drawn value in order.
-    pub fn draw(&self, seed: u64) -> (PilotParams, Vec<f64>) {
+    /// A pilot drawn with `seed`: the quantiles `u` from `ChaCha8Rng(seed)` (stream 0), one
+    /// per drawn value in order.
+    pub fn draw(&self, seed: u64) -> PilotParams {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let u: Vec<f64> = (0..self.drawn.len()).map(|_| rng.random::<f64>()).collect();
-        (self.pilot_at(&u), u)
+        self.pilot_at(&u)
     }
 
     /// Column names of the drawn values (`pitch.k_e_per_deg`, …).

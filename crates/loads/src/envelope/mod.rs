@@ -1,4 +1,4 @@
-//! The loads envelope (DESIGN.md §4.7, issue 18): CS-25 book cases flown closed loop with the
+//! The loads envelope (docs/pipeline.md §Stages, issue 18): CS-25 book cases flown closed loop with the
 //! FCS engaged at every point of a flight-point grid, continuous and discrete gusts, and the
 //! spanwise envelopes of shear, bending and torsion with the case and point that set each.
 //!
