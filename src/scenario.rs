@@ -31,6 +31,19 @@ pub struct Scenario {
     /// Monte Carlo pilot-in-the-loop campaigns.
     #[serde(default)]
     pub campaign: CampaignStage,
+    /// Robust analysis of the linear pilot-vehicle loop.
+    #[serde(default)]
+    pub robust: RobustStage,
+}
+
+/// `[robust]`: singular-value bounds of the pilot-vehicle loop over the population's quartile
+/// box (`flightloads robust`, tasks A and B).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustStage {
+    /// Run the stage.
+    #[serde(default)]
+    pub enabled: bool,
 }
 
 /// `[campaign]`: Monte Carlo pilot-in-the-loop campaigns of the run's trajectory tasks.

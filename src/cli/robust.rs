@@ -29,7 +29,7 @@ use pvs::robust::linear_loop::OUTPUT_NAMES;
 use pvs::robust::{analyse, BoundsConfig, ParamBox, Plant, RobustConfig, RobustError};
 use pvs::robust::{RobustReport, TaskReport};
 use serde_json::{json, Value};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `flightloads robust`.
@@ -201,6 +201,26 @@ fn figure(r: &RobustReport, o: usize, stem: &std::path::Path) -> CliResult {
         .collect();
     let n = r.tasks.len();
     Figure::grid(panels, 1, n).save(stem)
+}
+
+/// The `robust` stage of `flightloads run`: the default analysis (tasks A and B at M 0.6 /
+/// 12 000 ft) of the run's `population` (or the embedded one) seeded `seed` into `dir`; returns
+/// `robust.json`.
+pub fn stage(seed: u64, dir: &Path, population: Option<&Path>) -> CliResult<serde_json::Value> {
+    let args = Args {
+        population: population.map(Path::to_path_buf),
+        out: dir.to_path_buf(),
+        tasks: vec!["a".into(), "b".into()],
+        seed,
+        corners: 192,
+        interior: 320,
+        refine_evals: 96,
+        flight: FlightArgs::default(),
+    };
+    run(&args)?;
+    let p = dir.join("robust.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| CliError::io(&p, e))?;
+    serde_json::from_str(&text).map_err(|e| CliError::failure(e.to_string()))
 }
 
 /// Run the command.

@@ -189,6 +189,19 @@ fn stages<'a>(sc: &'a Scenario, root: &Path, out: &Path) -> CliResult<Vec<Stage<
             Box::new(|seed, dir| super::envelope::stage(seed, dir).map(StageSummary::Other)),
         );
     }
+    if sc.robust.enabled {
+        // The panel's population when the run identifies one, else the embedded one.
+        let population = sc
+            .pilot
+            .panel
+            .then(|| root.join("pilot/panel/population.json"));
+        add(
+            "robust".into(),
+            Box::new(move |seed, dir| {
+                super::robust::stage(seed, dir, population.as_deref()).map(StageSummary::Other)
+            }),
+        );
+    }
     for task in &sc.campaign.tasks {
         if !sc.trajectory.tasks.iter().any(|t| t == task) {
             return Err(CliError::input(format!(
