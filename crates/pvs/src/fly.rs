@@ -407,7 +407,9 @@ pub fn fly(
     let root = extremes
         .recovery()
         .root(Component::WingRight)
-        .ok_or_else(|| PvsError::Reference("the aircraft has no right-wing root station".into()))?;
+        .ok_or_else(|| {
+            aircraft::AircraftError::Model("the aircraft has no right-wing root station".into())
+        })?;
     let summary = summarize(
         setup,
         &p.stats,
