@@ -13,6 +13,7 @@
 //! * [`pade`] — Padé approximants of `e^(−τs)` of any order, and the exact delay for frequency
 //!   responses ([`exact_delay`]).
 //! * [`freq`] — frequency responses on a grid, magnitude/phase, singular values.
+//! * [`hessenberg`] — the shifted upper-Hessenberg solve of O(n²) frequency responses.
 //! * [`analysis`] — poles, zeros, stability, gain and phase margins.
 //! * [`discrete`] — zero-order-hold discretisation and time simulation of sampled inputs.
 
@@ -21,6 +22,7 @@ pub mod connect;
 pub mod discrete;
 pub mod error;
 pub mod freq;
+pub mod hessenberg;
 pub mod pade;
 pub mod poly;
 pub mod ss;

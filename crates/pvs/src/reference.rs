@@ -38,20 +38,7 @@ impl Reference {
             ));
         }
         for (i, s) in samples.iter().enumerate() {
-            let v = [
-                s.t_s,
-                s.p_m[0],
-                s.p_m[1],
-                s.p_m[2],
-                s.va_mps,
-                s.chi_rad,
-                s.gamma_rad,
-                s.throttle,
-                s.cl,
-                s.mu_rad,
-                s.nz,
-            ];
-            if !v.iter().all(|x| x.is_finite()) {
+            if !s.values().iter().all(|x| x.is_finite()) {
                 return bad(format!("sample {}: values must be finite", i + 1));
             }
             if i > 0 && s.t_s <= samples[i - 1].t_s {

@@ -70,6 +70,25 @@ pub struct Sample {
     pub nz: f64,
 }
 
+impl Sample {
+    /// The values in field order (SI): `t, pN, pE, pD, Va, χa, γa, T̄, CL, μ, nz`.
+    pub fn values(&self) -> [f64; 11] {
+        [
+            self.t_s,
+            self.p_m[0],
+            self.p_m[1],
+            self.p_m[2],
+            self.va_mps,
+            self.chi_rad,
+            self.gamma_rad,
+            self.throttle,
+            self.cl,
+            self.mu_rad,
+            self.nz,
+        ]
+    }
+}
+
 /// The samples of a path at t = k·10 ms, k = 0..=tf/10 ms.
 pub fn samples(task: &Task, path: &Path) -> Vec<Sample> {
     let n = (path.tf / DT).round() as usize;

@@ -296,40 +296,8 @@ impl FrequencyResponse {
     pub fn at(&self, omega: f64) -> Complex<f64> {
         let z = Complex::from_polar(1.0, omega * self.dt);
         let n = self.n;
-        // (zI − H) y = b by Gaussian elimination with adjacent-row pivoting (H Hessenberg).
-        let mut m: Vec<Complex<f64>> = self.h.iter().map(|&v| Complex::new(-v, 0.0)).collect();
-        for i in 0..n {
-            m[i * n + i] += z;
-        }
         let mut y: Vec<Complex<f64>> = self.b.iter().map(|&v| Complex::new(v, 0.0)).collect();
-        for k in 0..n.saturating_sub(1) {
-            let (r0, r1) = (k * n, (k + 1) * n);
-            if m[r1 + k].norm_sqr() > m[r0 + k].norm_sqr() {
-                for j in k..n {
-                    m.swap(r0 + j, r1 + j);
-                }
-                y.swap(k, k + 1);
-            }
-            if m[r0 + k].norm_sqr() == 0.0 {
-                continue;
-            }
-            let f = m[r1 + k] / m[r0 + k];
-            if f.norm_sqr() != 0.0 {
-                for j in k..n {
-                    let v = m[r0 + j];
-                    m[r1 + j] -= f * v;
-                }
-                let v = y[k];
-                y[k + 1] -= f * v;
-            }
-        }
-        for i in (0..n).rev() {
-            let mut acc = y[i];
-            for j in i + 1..n {
-                acc -= m[i * n + j] * y[j];
-            }
-            y[i] = acc / m[i * n + i];
-        }
+        lti::hessenberg::solve_shifted(&self.h, n, z, &mut y, 1);
         self.c
             .iter()
             .zip(&y)

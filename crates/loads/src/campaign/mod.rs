@@ -159,19 +159,7 @@ impl CampaignIdentity {
         let pop = format!("{:?}|{:?}", population.drawn, population.base);
         let mut bits = Vec::with_capacity(setup.reference.samples.len() * 88);
         for s in &setup.reference.samples {
-            for v in [
-                s.t_s,
-                s.p_m[0],
-                s.p_m[1],
-                s.p_m[2],
-                s.va_mps,
-                s.chi_rad,
-                s.gamma_rad,
-                s.throttle,
-                s.cl,
-                s.mu_rad,
-                s.nz,
-            ] {
+            for v in s.values() {
                 bits.extend_from_slice(&v.to_bits().to_le_bytes());
             }
         }

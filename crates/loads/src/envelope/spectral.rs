@@ -27,6 +27,7 @@ use aircraft::loads::{LoadsRecovery, SectionLoads};
 use aircraft::model::FlexibleAircraft;
 use aircraft::structure::Component;
 use aircraft::trim::TrimResult;
+use lti::hessenberg::solve_shifted;
 use nalgebra::{Complex, DMatrix};
 
 /// A vertical gust `w_down_mps` on every point whose north coordinate is in `[lo, hi)`.
@@ -136,6 +137,7 @@ pub fn vertical_a_bar(
         }
     }
     let (q, hm) = nalgebra::Hessenberg::new(lin.a.clone()).unpack();
+    let h_rows = hm.transpose().as_slice().to_vec();
     let qt = q.transpose();
     let bq: Vec<Vec<f64>> = cols
         .iter()
@@ -167,7 +169,8 @@ pub fn vertical_a_bar(
             }
             dsum += *p * ds[k];
         }
-        let y = solve_hessenberg(&hm, Complex::new(0.0, w), rhs);
+        let mut y = rhs;
+        solve_shifted(&h_rows, n, Complex::new(0.0, w), &mut y, 1);
         let hw: Complex<f64> = cq.iter().zip(&y).map(|(c, v)| v * *c).sum::<Complex<f64>>() + dsum;
         let phi = spec.temporal_psd(atmos::Axis::W, w, v);
         let (g2, s) = (hw.norm_sqr() * phi, phi);
@@ -187,52 +190,6 @@ pub fn vertical_a_bar(
         omega_min_rad_s: omega_min,
         states: n,
     })
-}
-
-/// Solve `(s I − H) y = rhs` for upper-Hessenberg `H` by Gaussian elimination with pivoting
-/// between adjacent rows (O(n²)).
-fn solve_hessenberg(
-    h: &DMatrix<f64>,
-    s: Complex<f64>,
-    mut y: Vec<Complex<f64>>,
-) -> Vec<Complex<f64>> {
-    let n = h.nrows();
-    let mut m: Vec<Complex<f64>> = vec![Complex::new(0.0, 0.0); n * n];
-    for i in 0..n {
-        for j in i.saturating_sub(1)..n {
-            m[i * n + j] = Complex::new(-h[(i, j)], 0.0);
-        }
-        m[i * n + i] += s;
-    }
-    for k in 0..n.saturating_sub(1) {
-        let (r0, r1) = (k * n, (k + 1) * n);
-        if m[r1 + k].norm_sqr() > m[r0 + k].norm_sqr() {
-            for j in k..n {
-                m.swap(r0 + j, r1 + j);
-            }
-            y.swap(k, k + 1);
-        }
-        if m[r0 + k].norm_sqr() == 0.0 {
-            continue;
-        }
-        let f = m[r1 + k] / m[r0 + k];
-        if f.norm_sqr() != 0.0 {
-            for j in k..n {
-                let v = m[r0 + j];
-                m[r1 + j] -= f * v;
-            }
-            let v = y[k];
-            y[k + 1] -= f * v;
-        }
-    }
-    for i in (0..n).rev() {
-        let mut acc = y[i];
-        for j in i + 1..n {
-            acc -= m[i * n + j] * y[j];
-        }
-        y[i] = acc / m[i * n + i];
-    }
-    y
 }
 
 /// The closed-loop form of [`vertical_a_bar`]: the sampled aircraft with the FCS's sensor
@@ -380,6 +337,7 @@ pub fn vertical_a_bar_with_fcs(
     })?;
     let nc = cl.a.nrows();
     let (q, hm) = nalgebra::Hessenberg::new(cl.a.clone()).unpack();
+    let h_rows = hm.transpose().as_slice().to_vec();
     let qt = q.transpose();
     let bq: Vec<Vec<f64>> = (0..ng)
         .map(|k| (&qt * cl.b.column(np + k)).iter().copied().collect())
@@ -402,7 +360,8 @@ pub fn vertical_a_bar_with_fcs(
             }
             dsum += p * cl.d[(0, np + k)];
         }
-        let y = solve_hessenberg(&hm, Complex::from_polar(1.0, w * dt), rhs);
+        let mut y = rhs;
+        solve_shifted(&h_rows, nc, Complex::from_polar(1.0, w * dt), &mut y, 1);
         let hw: Complex<f64> = cq.iter().zip(&y).map(|(c, v)| v * *c).sum::<Complex<f64>>() + dsum;
         let phi = spec.temporal_psd(atmos::Axis::W, w, v);
         let g2 = hw.norm_sqr() * phi;

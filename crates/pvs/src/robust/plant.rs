@@ -187,10 +187,6 @@ impl Plant {
     pub fn response(&self, omega_rad_s: f64) -> PlantMatrix {
         let z = Complex::from_polar(1.0, omega_rad_s * self.sys.dt);
         let n = self.n_states();
-        let mut m: Vec<Complex> = self.h.iter().map(|&v| Complex::new(-v, 0.0)).collect();
-        for i in 0..n {
-            m[i * n + i] += z;
-        }
         // two right-hand sides side by side: y[2i], y[2i+1]
         let mut y: Vec<Complex> = (0..n)
             .flat_map(|i| {
@@ -200,39 +196,7 @@ impl Plant {
                 ]
             })
             .collect();
-        for k in 0..n.saturating_sub(1) {
-            let (r0, r1) = (k * n, (k + 1) * n);
-            if m[r1 + k].norm_sqr() > m[r0 + k].norm_sqr() {
-                for j in k..n {
-                    m.swap(r0 + j, r1 + j);
-                }
-                y.swap(2 * k, 2 * k + 2);
-                y.swap(2 * k + 1, 2 * k + 3);
-            }
-            if m[r0 + k].norm_sqr() == 0.0 {
-                continue;
-            }
-            let f = m[r1 + k] / m[r0 + k];
-            if f.norm_sqr() != 0.0 {
-                for j in k..n {
-                    let v = m[r0 + j];
-                    m[r1 + j] -= f * v;
-                }
-                let (a, b) = (y[2 * k], y[2 * k + 1]);
-                y[2 * k + 2] -= f * a;
-                y[2 * k + 3] -= f * b;
-            }
-        }
-        for i in (0..n).rev() {
-            let (mut a0, mut a1) = (y[2 * i], y[2 * i + 1]);
-            let row = &m[i * n..(i + 1) * n];
-            for j in i + 1..n {
-                a0 -= row[j] * y[2 * j];
-                a1 -= row[j] * y[2 * j + 1];
-            }
-            y[2 * i] = a0 / row[i];
-            y[2 * i + 1] = a1 / row[i];
-        }
+        lti::hessenberg::solve_shifted(&self.h, n, z, &mut y, 2);
         let mut p = PlantMatrix::zeros();
         for r in 0..5 {
             for c in 0..2 {
